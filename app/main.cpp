@@ -1,0 +1,47 @@
+// granjump: the command-line front end. Parses (CLI11), calls the library, prints (fmt).
+// Exit codes: 0 ok, 1 internal/numerical error, 2 bad input or usage, 3 no physical solution.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+#include "granjump/core/errors.h"
+
+int main(int argc, char** argv) {
+  using granjump::ExitCode;
+  CLI::App app{"granjump: design of avalanche and landslide protection dams from the granular-jump scaling law "
+               "of Escobar et al. (2023)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("granjump ") + GRANJUMP_VERSION_STRING);
+  granjump::cli::register_size(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ConversionError& e) {
+    fmt::print(stderr, "granjump: input error: {}: expected a number\n", e.what());
+    return static_cast<int>(ExitCode::input);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "granjump: {}\n", e.what());
+    return static_cast<int>(ExitCode::input);
+  } catch (const granjump::InputError& e) {
+    fmt::print(stderr, "granjump: input error: {}\n", e.what());
+    return static_cast<int>(ExitCode::input);
+  } catch (const granjump::NoJumpError& e) {
+    fmt::print(stderr, "granjump: {}\n", e.what());
+    return static_cast<int>(ExitCode::no_solution);
+  } catch (const granjump::NumericalError& e) {
+    fmt::print(stderr, "granjump: numerical error: {}\n", e.what());
+    return static_cast<int>(ExitCode::internal);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "granjump: internal error: {}\n", e.what());
+    return static_cast<int>(ExitCode::internal);
+  }
+  return 0;
+}

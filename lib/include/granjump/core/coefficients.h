@@ -1,0 +1,35 @@
+// Coefficient sets of the scaling law (alpha of 4.1, beta of 4.2, gamma = alpha beta of 4.3/4.4),
+// loaded from TOML files in data/coefficients/ (one per set and dimension).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "granjump/core/constants.h"
+
+namespace granjump {
+
+struct ScalingCoefficients {
+  std::string name;          // e.g. "provisional", "dem"
+  Dimension dim = Dimension::two_d;
+  bool provisional = true;   // not fitted to any simulation: every output says so
+  double alpha = 0;          // eq. (4.1)
+  double beta = 0;           // eq. (4.2)
+  double gamma = 0;          // eq. (4.3), = alpha beta
+  double gamma_log_sd = 0;   // standard deviation of ln(gamma): the set's stated uncertainty
+  std::string provenance;    // one line: where the numbers come from
+  std::string source_file;   // the file they were read from
+};
+
+// Directory holding the shipped data: $GRANJUMP_DATA_DIR, else the source tree's data/,
+// else the installed share/granjump.
+std::filesystem::path data_directory();
+
+// `spec` is a set name ("provisional" -> data/coefficients/provisional-2d.toml) or a file path.
+// Throws InputError naming the file and key on any problem (missing key, gamma != alpha beta, ...).
+ScalingCoefficients load_coefficients(const std::string& spec, Dimension dim);
+
+// The set `size` and `sweep` use when none is named.
+std::string default_coefficient_set();
+
+}  // namespace granjump

@@ -1,0 +1,49 @@
+// The augmented Belanger momentum balance over a standing jump of length L (DESIGN.md;
+// Mejean et al. 2017, closed with L/h from eq. 4.4). Dimensionless: H = h2/h1.
+//
+//   k R^2 H^3 - lambda R^2 H^2 - (2 Fr^2 + k + lambda) R H + 2 Fr^2 = 0,
+//   R = phi2/phi1, lambda = (L/h)(tan zeta - mu_eff), Fr^2 = u^2/(g h cos zeta).
+//
+// The physical root is the largest real H > 1 whose downstream state is subcritical in the
+// model's own wave speed, Fr2^2 = Fr^2/(R^2 H^3) < k. See manuals/theory.md.
+#pragma once
+
+#include <array>
+#include <string>
+
+namespace granjump {
+
+struct BalanceInput {
+  double froude_sq = 0;    // Fr^2 of the incoming flow, eq. (2.1) squared
+  double density_ratio = 1;  // R = phi2/phi1 >= 1
+  double lambda = 0;       // (L/h)(tan zeta - mu_eff)
+  double k = 1;            // earth-pressure coefficient > 0
+};
+
+enum class BalanceStatus { ok, no_root_above_one, no_subcritical_root };
+
+struct BalanceSolution {
+  BalanceStatus status = BalanceStatus::no_root_above_one;
+  double height_ratio = 0;             // H = h2/h1 of the chosen root
+  double residual_relative = 0;        // |P(H)| / sum |a_i H^i|
+  double condition_number = 0;         // sum |a_i H^i| / |H P'(H)|: relative sensitivity of H
+  double downstream_froude_sq = 0;     // Fr2^2 = Fr^2/(R^2 H^3)
+  int real_root_count = 0;             // real roots of the cubic (1 or 3)
+  std::array<double, 3> real_roots{};  // ascending; only real_root_count are set
+  int chosen_index = -1;
+};
+
+// Cubic coefficients a3..a0 of P(H) (ascending index: a[0] = a0).
+std::array<double, 4> belanger_cubic_coefficients(const BalanceInput& in);
+
+// Solve with GSL's closed-form cubic, polish each root by Newton in long double, choose the root.
+// noexcept and allocation-free: safe in the sweep's hot loop.
+BalanceSolution solve_augmented_belanger(const BalanceInput& in) noexcept;
+
+// Why the root was chosen (or why none was), one sentence for reports.
+std::string explain_root_choice(const BalanceInput& in, const BalanceSolution& sol);
+
+// Classic Belanger, H = (sqrt(1 + 8 Fr^2) - 1)/2 (R = 1, lambda = 0, k = 1).
+double classic_belanger_height_ratio(double froude_classic);
+
+}  // namespace granjump

@@ -1,0 +1,25 @@
+// The jump-length scaling law of Escobar et al. (2023), sec. 4: eqs. (4.1)-(4.4).
+// All functions are dimensionless; F_minus_one = F - 1 is passed separately so callers near
+// F = 1 can supply it without cancellation (see froude_mass_holdup_minus_one).
+#pragma once
+
+namespace granjump {
+
+// u_s = beta u (d phi / h)^0.1, eq. (4.2). Returns u_s in the units of u.
+double slip_velocity(double beta, double u, double d_over_h, double phi);
+
+// L/d = alpha F_s / (F - 1), eq. (4.1).
+double jump_length_over_d_basal(double alpha, double froude_basal, double F_minus_one);
+
+// L/d = gamma phi^0.6 (h/d)^0.4 F / (F - 1), eq. (4.3).
+double jump_length_over_d(double gamma, double phi, double h_over_d, double F, double F_minus_one);
+
+// L/h = gamma (phi d/h)^0.6 F / (F - 1), eq. (4.4).
+double jump_length_ratio(double gamma, double phi, double d_over_h, double F, double F_minus_one);
+
+// The paper's exponents (eqs. 4.2-4.4), named so a free-exponent fit can refer to them.
+inline constexpr double slip_exponent = 0.1;          // (4.2)
+inline constexpr double length_phi_exponent = 0.6;    // (4.3)
+inline constexpr double length_height_exponent = 0.4; // (4.3)
+
+}  // namespace granjump

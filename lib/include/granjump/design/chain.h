@@ -1,0 +1,64 @@
+// The full design chain on numbers only (no strings, no allocation, no exceptions), so that
+// `size` and the sweep's hot loop share one implementation:
+// Froude numbers (2.1)-(2.3) -> slip velocity (4.2) -> L/h (4.4) -> augmented Belanger ->
+// downstream state -> dam criteria and load. SI units.
+#pragma once
+
+#include "granjump/core/constants.h"
+#include "granjump/core/jump_balance.h"
+
+namespace granjump {
+
+struct ChainInput {
+  double h_m = 0;            // incoming thickness h at the jump start
+  double u_m_s = 0;          // depth-averaged speed u
+  double phi = 0;            // depth-averaged volume fraction (areal in 2-D)
+  double slope_rad = 0;      // zeta
+  double d_m = 0;            // grain diameter
+  double phi_down = 0;       // volume fraction behind the jump (phi2)
+  double mu_eff = 0;         // basal friction over the jump
+  double k = 1;              // earth-pressure coefficient
+  double rho_p_kg_m3 = 2500; // grain density
+  double snow_depth_m = 0;   // snow cover / deposit depth at the dam
+  double freeboard_m = 0;
+  double runup_lambda = 1;   // energy-loss factor of the run-up criterion, >= 1
+};
+
+struct ChainCoefficients {
+  double alpha = 0, beta = 0, gamma = 0;
+};
+
+enum class ChainStatus { ok, subcritical, no_balance_root, no_subcritical_root };
+
+enum class DamCriterion { jump_augmented = 0, jump_classic = 1, energy_runup = 2 };
+inline constexpr int dam_criterion_count = 3;
+const char* to_string(DamCriterion c);
+// Whether the criterion enters the governing maximum (the classic one is for comparison only).
+inline constexpr bool governs(DamCriterion c) { return c != DamCriterion::jump_classic; }
+
+struct ChainOutput {
+  ChainStatus status = ChainStatus::subcritical;
+  double froude = 0, froude_minus_one = 0;    // F (2.2), F - 1
+  double froude_classic = 0;                  // Fr (2.1)
+  double slip_velocity_m_s = 0;               // u_s (4.2)
+  double froude_basal = 0;                    // F_s (2.3) of the predicted u_s
+  double length_over_h = 0, length_over_d = 0, length_m = 0;  // (4.4), (4.3), L
+  double lambda = 0;                          // (L/h)(tan zeta - mu_eff)
+  double density_ratio = 1;                   // R = phi2/phi
+  BalanceSolution balance;                    // augmented Belanger root
+  double height_ratio = 0, height_ratio_classic = 0;  // H, H_Belanger
+  double downstream_height_m = 0, downstream_velocity_m_s = 0;
+  double downstream_froude_classic = 0;       // Fr2 = u2/sqrt(g h2 cos zeta)
+  double downstream_froude = 0;               // F2 = u2/sqrt(g h2 phi2 cos zeta)
+  double criterion_height_m[dam_criterion_count] = {0, 0, 0};  // dam height per criterion
+  DamCriterion governing = DamCriterion::jump_augmented;
+  double required_height_m = 0;
+  double load_pressure_n_m = 0;               // (k/2) rho2 g cos(zeta) h2^2
+  double load_momentum_n_m = 0;               // rho2 h2 u2^2
+  double load_per_width_n_m = 0;
+};
+
+// Evaluates the chain; inputs are assumed validated (see validate_design_input).
+ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out) noexcept;
+
+}  // namespace granjump

@@ -1,0 +1,71 @@
+// The design query behind `granjump size`: a case (file + flags) -> validated input ->
+// the chain of chain.h -> a result that reports itself briefly, fully and as JSON.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granjump/core/coefficients.h"
+#include "granjump/design/chain.h"
+
+namespace granjump {
+
+// Every field optional: a case file fills it, command-line flags override it.
+struct DesignCase {
+  std::optional<std::string> dim, coefficients;
+  std::optional<double> h, u, phi, slope_deg, d, phi_down, mu_b, mu_eff, mu, k, rho_p, snow_depth, freeboard,
+      runup_lambda;
+  std::map<std::string, std::string> origin;  // field -> where it was set ("case.toml", "--h")
+};
+
+// One input field: its key (as in the case file, '_' for the flag's '-'), unit and meaning.
+struct DesignField {
+  const char* key;
+  const char* unit;
+  const char* meaning;
+  std::optional<double> DesignCase::*member;
+};
+const std::vector<DesignField>& design_fields();
+
+// Reads a case file (TOML, flat keys of design_fields() plus "dim" and "coefficients").
+// Unknown keys, wrong types and unparsable files are InputErrors naming the file and key.
+DesignCase read_case_file(const std::filesystem::path& file);
+
+// Fields set in `over` replace those of `base`.
+void overlay(DesignCase& base, const DesignCase& over);
+
+struct DesignInput {
+  Dimension dim = Dimension::three_d;
+  ChainInput chain;
+  double slope_deg = 0;
+  std::optional<double> mu_b, mu;  // for the studied-range checks
+  bool phi_down_defaulted = false, mu_eff_defaulted = false;
+  std::string coefficients;
+};
+
+// Checks every field (presence, finiteness, physical range) and applies the documented defaults.
+// Throws InputError: "<field> (<origin>) = <value> <unit>: expected <range>".
+DesignInput resolve_design_input(const DesignCase& c);
+
+struct DesignResult {
+  DesignInput input;
+  ScalingCoefficients coefficients;
+  ChainOutput out;
+  std::string root_choice;
+  std::vector<std::string> warnings;
+
+  std::string brief_report() const;
+  std::string full_report() const;
+  std::string to_json() const;  // keys documented in manuals/user-guide.md
+};
+
+// Throws NoJumpError when F <= 1 or the balance has no physical root.
+DesignResult size_dam(const DesignInput& input, const ScalingCoefficients& coefficients);
+
+// The paper's studied ranges (DESIGN.md, sec. 2.1): warnings for inputs outside them.
+std::vector<std::string> studied_range_warnings(const DesignInput& input);
+
+}  // namespace granjump

@@ -1,0 +1,81 @@
+#include "granjump/core/coefficients.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "granjump/core/errors.h"
+
+namespace granjump {
+
+namespace fs = std::filesystem;
+
+fs::path data_directory() {
+  if (const char* env = std::getenv("GRANJUMP_DATA_DIR"); env && *env) return fs::path(env);
+  const fs::path source(GRANJUMP_SOURCE_DATA_DIR);
+  if (fs::exists(source / "coefficients")) return source;
+  return fs::path(GRANJUMP_INSTALL_DATA_DIR);
+}
+
+std::string default_coefficient_set() { return "provisional"; }
+
+namespace {
+
+double positive_number(const toml::table& t, const std::string& key, const fs::path& file) {
+  const auto node = t[key];
+  if (!node) throw InputError(fmt::format("{}: missing key '{}' (a positive number)", file.string(), key));
+  const auto v = node.value<double>();
+  if (!v || !std::isfinite(*v) || *v <= 0)
+    throw InputError(fmt::format("{}: key '{}' must be a positive finite number", file.string(), key));
+  return *v;
+}
+
+}  // namespace
+
+ScalingCoefficients load_coefficients(const std::string& spec, Dimension dim) {
+  if (spec.empty()) throw InputError("--coefficients: empty name; expected a set name or a TOML file");
+  fs::path file(spec);
+  const bool looks_like_file = spec.find('/') != std::string::npos || file.extension() == ".toml";
+  if (!looks_like_file) file = data_directory() / "coefficients" / fmt::format("{}-{}.toml", spec, to_string(dim));
+  if (!fs::exists(file))
+    throw InputError(fmt::format("--coefficients '{}': no such coefficient {} '{}'", spec,
+                                 looks_like_file ? "file" : "set, looked for", file.string()));
+  toml::table t;
+  try {
+    t = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: {}", file.string(), e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  ScalingCoefficients c;
+  c.source_file = looks_like_file ? spec : fmt::format("data/coefficients/{}-{}.toml", spec, to_string(dim));
+  c.name = t["name"].value_or(std::string{});
+  if (c.name.empty()) throw InputError(fmt::format("{}: missing key 'name' (a string)", file.string()));
+  const std::string file_dim = t["dim"].value_or(std::string{});
+  if (file_dim != to_string(dim))
+    throw InputError(fmt::format("{}: key 'dim' is '{}', but a {} set was asked for", file.string(), file_dim,
+                                 to_string(dim)));
+  c.dim = dim;
+  const std::string status = t["status"].value_or(std::string{});
+  if (status != "provisional" && status != "calibrated")
+    throw InputError(fmt::format("{}: key 'status' is '{}'; expected 'provisional' or 'calibrated'",
+                                 file.string(), status));
+  c.provisional = status == "provisional";
+  c.alpha = positive_number(t, "alpha", file);
+  c.beta = positive_number(t, "beta", file);
+  c.gamma = positive_number(t, "gamma", file);
+  c.gamma_log_sd = t["gamma_log_sd"].value_or(0.0);
+  if (!(c.gamma_log_sd >= 0) || !std::isfinite(c.gamma_log_sd))
+    throw InputError(fmt::format("{}: key 'gamma_log_sd' must be a finite number >= 0", file.string()));
+  if (std::fabs(c.gamma - c.alpha * c.beta) > 1e-3 * c.gamma)
+    throw InputError(fmt::format("{}: gamma = {} but alpha*beta = {}; gamma = alpha beta (sec. 4.2) must hold",
+                                 file.string(), c.gamma, c.alpha * c.beta));
+  c.provenance = t["provenance"]["summary"].value_or(std::string{});
+  if (c.provenance.empty())
+    throw InputError(fmt::format("{}: missing key 'provenance.summary' (every coefficient needs its source)",
+                                 file.string()));
+  return c;
+}
+
+}  // namespace granjump

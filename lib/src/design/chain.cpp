@@ -1,0 +1,68 @@
+#include "granjump/design/chain.h"
+
+#include <cmath>
+
+#include "granjump/core/flow.h"
+#include "granjump/core/scaling_law.h"
+
+namespace granjump {
+
+const char* to_string(DamCriterion c) {
+  switch (c) {
+    case DamCriterion::jump_augmented: return "jump_augmented_belanger";
+    case DamCriterion::jump_classic: return "jump_classic_belanger";
+    case DamCriterion::energy_runup: return "energy_runup";
+  }
+  return "?";
+}
+
+ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out) noexcept {
+  const double cos_z = std::cos(in.slope_rad);
+  out.froude = froude_mass_holdup(in.u_m_s, in.h_m, in.phi, in.slope_rad);
+  out.froude_minus_one = froude_mass_holdup_minus_one(in.u_m_s, in.h_m, in.phi, in.slope_rad);
+  out.froude_classic = froude_classic(in.u_m_s, in.h_m, in.slope_rad);
+  const double d_over_h = in.d_m / in.h_m;
+  out.slip_velocity_m_s = slip_velocity(c.beta, in.u_m_s, d_over_h, in.phi);  // (4.2)
+  out.froude_basal = froude_basal(out.slip_velocity_m_s, in.d_m, in.slope_rad);
+  if (!(out.froude_minus_one > 0)) return out.status = ChainStatus::subcritical;
+
+  out.length_over_h = jump_length_ratio(c.gamma, in.phi, d_over_h, out.froude, out.froude_minus_one);  // (4.4)
+  out.length_over_d = out.length_over_h / d_over_h;
+  out.length_m = out.length_over_h * in.h_m;
+
+  out.density_ratio = in.phi_down / in.phi;
+  out.lambda = out.length_over_h * (std::tan(in.slope_rad) - in.mu_eff);
+  const BalanceInput bal{out.froude_classic * out.froude_classic, out.density_ratio, out.lambda, in.k};
+  out.balance = solve_augmented_belanger(bal);
+  out.height_ratio_classic = classic_belanger_height_ratio(out.froude_classic);
+  if (out.balance.status == BalanceStatus::no_root_above_one) return out.status = ChainStatus::no_balance_root;
+  if (out.balance.status == BalanceStatus::no_subcritical_root) return out.status = ChainStatus::no_subcritical_root;
+
+  out.height_ratio = out.balance.height_ratio;
+  out.downstream_height_m = out.height_ratio * in.h_m;
+  out.downstream_velocity_m_s = in.u_m_s / (out.density_ratio * out.height_ratio);  // mass balance
+  out.downstream_froude_classic = out.downstream_velocity_m_s / std::sqrt(gravity_m_s2 * out.downstream_height_m * cos_z);
+  out.downstream_froude = out.downstream_froude_classic / std::sqrt(in.phi_down);
+
+  const double allowances = in.snow_depth_m + in.freeboard_m;
+  out.criterion_height_m[0] = out.downstream_height_m + allowances;
+  out.criterion_height_m[1] = out.height_ratio_classic * in.h_m + allowances;
+  out.criterion_height_m[2] = in.u_m_s * in.u_m_s / (2.0 * gravity_m_s2 * in.runup_lambda) + allowances;
+  out.governing = DamCriterion::jump_augmented;
+  out.required_height_m = out.criterion_height_m[0];
+  for (int i = 1; i < dam_criterion_count; ++i) {
+    const auto crit = static_cast<DamCriterion>(i);
+    if (governs(crit) && out.criterion_height_m[i] > out.required_height_m) {
+      out.required_height_m = out.criterion_height_m[i];
+      out.governing = crit;
+    }
+  }
+  const double rho_down = in.phi_down * in.rho_p_kg_m3;
+  const double h2 = out.downstream_height_m, u2 = out.downstream_velocity_m_s;
+  out.load_pressure_n_m = 0.5 * in.k * rho_down * gravity_m_s2 * cos_z * h2 * h2;
+  out.load_momentum_n_m = rho_down * h2 * u2 * u2;
+  out.load_per_width_n_m = out.load_pressure_n_m + out.load_momentum_n_m;
+  return out.status = ChainStatus::ok;
+}
+
+}  // namespace granjump

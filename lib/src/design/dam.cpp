@@ -1,0 +1,210 @@
+#include "granjump/design/dam.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "granjump/core/errors.h"
+#include "granjump/core/flow.h"
+
+namespace granjump {
+
+const std::vector<DesignField>& design_fields() {
+  static const std::vector<DesignField> fields = {
+      {"h", "m", "incoming flow thickness at the jump start", &DesignCase::h},
+      {"u", "m/s", "incoming depth-averaged speed", &DesignCase::u},
+      {"phi", "-", "incoming depth-averaged volume fraction (areal in 2-D)", &DesignCase::phi},
+      {"slope_deg", "deg", "slope angle zeta", &DesignCase::slope_deg},
+      {"d", "m", "mean grain diameter", &DesignCase::d},
+      {"phi_down", "-", "volume fraction behind the jump (default: random close packing)", &DesignCase::phi_down},
+      {"mu_b", "-", "basal friction coefficient of the chute", &DesignCase::mu_b},
+      {"mu_eff", "-", "effective basal friction over the jump (default mu_b)", &DesignCase::mu_eff},
+      {"mu", "-", "interparticle friction coefficient (range checks only)", &DesignCase::mu},
+      {"k", "-", "earth-pressure coefficient (default 1)", &DesignCase::k},
+      {"rho_p", "kg/m^3", "grain material density (default 2500)", &DesignCase::rho_p},
+      {"snow_depth", "m", "snow cover / deposit depth at the dam (default 0)", &DesignCase::snow_depth},
+      {"freeboard", "m", "freeboard added to every criterion (default 0)", &DesignCase::freeboard},
+      {"runup_lambda", "-", "energy-loss factor of the run-up criterion, >= 1 (default 1)",
+       &DesignCase::runup_lambda},
+  };
+  return fields;
+}
+
+DesignCase read_case_file(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) throw InputError(fmt::format("--case: no such file '{}'", file.string()));
+  toml::table t;
+  try {
+    t = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file.string(), e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  DesignCase c;
+  const std::string where = file.string();
+  for (const auto& [key_node, node] : t) {
+    const std::string key(key_node.str());
+    if (key == "dim" || key == "coefficients") {
+      const auto s = node.value<std::string>();
+      if (!s || !node.is_string())
+        throw InputError(fmt::format("{}: key '{}' must be a string", where, key));
+      (key == "dim" ? c.dim : c.coefficients) = *s;
+      c.origin[key] = where;
+      continue;
+    }
+    const DesignField* field = nullptr;
+    for (const auto& f : design_fields())
+      if (key == f.key) field = &f;
+    if (!field) {
+      std::string known = "dim, coefficients";
+      for (const auto& f : design_fields()) known += fmt::format(", {}", f.key);
+      throw InputError(fmt::format("{}: unknown key '{}'; known keys: {}", where, key, known));
+    }
+    if (!node.is_number())
+      throw InputError(fmt::format("{}: key '{}' must be a number ({}), got a {}", where, key, field->unit,
+                                   toml::impl::node_type_friendly_names[static_cast<int>(node.type())]));
+    c.*(field->member) = node.value<double>();
+    c.origin[key] = where;
+  }
+  return c;
+}
+
+void overlay(DesignCase& base, const DesignCase& over) {
+  for (const auto& f : design_fields())
+    if (over.*(f.member)) {
+      base.*(f.member) = over.*(f.member);
+      base.origin[f.key] = over.origin.count(f.key) ? over.origin.at(f.key) : "";
+    }
+  if (over.dim) base.dim = over.dim, base.origin["dim"] = over.origin.count("dim") ? over.origin.at("dim") : "";
+  if (over.coefficients)
+    base.coefficients = over.coefficients,
+    base.origin["coefficients"] = over.origin.count("coefficients") ? over.origin.at("coefficients") : "";
+}
+
+namespace {
+
+std::string origin_of(const DesignCase& c, const std::string& key) {
+  auto it = c.origin.find(key);
+  return it == c.origin.end() || it->second.empty() ? "" : fmt::format(" ({})", it->second);
+}
+
+const DesignField& field(const char* key) {
+  for (const auto& f : design_fields())
+    if (std::string(key) == f.key) return f;
+  throw std::logic_error(key);
+}
+
+// A field that must be set, finite and satisfy `ok`; `range` says what is expected.
+template <class Pred>
+double checked(const DesignCase& c, const char* key, std::optional<double> fallback, Pred ok, const char* range) {
+  const DesignField& f = field(key);
+  const std::optional<double>& v = c.*(f.member);
+  if (!v) {
+    if (fallback) return *fallback;
+    throw InputError(fmt::format("missing input '{}' [{}] ({}): set it in the case file or with --{}", key, f.unit,
+                                 f.meaning, std::string(key) == "slope_deg" ? "slope-deg" : key));
+  }
+  if (!std::isfinite(*v) || !ok(*v))
+    throw InputError(fmt::format("{}{} = {} {}: out of range, expected {}", key, origin_of(c, key), *v, f.unit, range));
+  return *v;
+}
+
+}  // namespace
+
+DesignInput resolve_design_input(const DesignCase& c) {
+  DesignInput in;
+  const std::string dim = c.dim.value_or("3d");
+  if (dim == "2d") in.dim = Dimension::two_d;
+  else if (dim == "3d") in.dim = Dimension::three_d;
+  else throw InputError(fmt::format("dim{} = '{}': expected '2d' or '3d'", origin_of(c, "dim"), dim));
+  in.coefficients = c.coefficients.value_or(default_coefficient_set());
+
+  ChainInput& x = in.chain;
+  x.h_m = checked(c, "h", {}, [](double v) { return v > 0; }, "h > 0 m");
+  x.u_m_s = checked(c, "u", {}, [](double v) { return v > 0; }, "u > 0 m/s (flow down the slope)");
+  x.phi = checked(c, "phi", {}, [](double v) { return v > 0 && v < 1; }, "0 < phi < 1");
+  in.slope_deg = checked(c, "slope_deg", {}, [](double v) { return v > 0 && v < 90; }, "0 < slope_deg < 90");
+  x.slope_rad = degrees_to_radians(in.slope_deg);
+  x.d_m = checked(c, "d", {}, [&](double v) { return v > 0 && v < x.h_m; },
+                  "0 < d < h (a flow at least one grain thick)");
+  in.phi_down_defaulted = !c.phi_down;
+  const double phi = x.phi;
+  x.phi_down = checked(c, "phi_down", random_close_packing(in.dim), [&](double v) { return v >= phi && v < 1; },
+                       "phi <= phi_down < 1 (the jump compacts the flow)");
+  if (x.phi_down < phi)
+    throw InputError(fmt::format("phi{} = {}: exceeds the default phi_down = {} (random close packing, sec. 2.2); "
+                                 "expected phi < phi_down, or set phi_down",
+                                 origin_of(c, "phi"), phi, x.phi_down));
+  auto non_negative = [](double v) { return v >= 0; };
+  if (c.mu_b) in.mu_b = checked(c, "mu_b", {}, non_negative, "mu_b >= 0");
+  in.mu_eff_defaulted = !c.mu_eff;
+  if (!c.mu_eff && !c.mu_b)
+    throw InputError("missing input 'mu_b' (basal friction coefficient): set mu_b, or mu_eff for the jump directly");
+  x.mu_eff = c.mu_eff ? checked(c, "mu_eff", {}, non_negative, "mu_eff >= 0") : *in.mu_b;
+  if (c.mu) in.mu = checked(c, "mu", {}, [](double v) { return v > 0; }, "mu > 0");
+  x.k = checked(c, "k", 1.0, [](double v) { return v > 0; }, "k > 0");
+  x.rho_p_kg_m3 = checked(c, "rho_p", 2500.0, [](double v) { return v > 0; }, "rho_p > 0 kg/m^3");
+  x.snow_depth_m = checked(c, "snow_depth", 0.0, non_negative, "snow_depth >= 0 m");
+  x.freeboard_m = checked(c, "freeboard", 0.0, non_negative, "freeboard >= 0 m");
+  x.runup_lambda = checked(c, "runup_lambda", 1.0, [](double v) { return v >= 1; },
+                           "runup_lambda >= 1 (1 = no energy loss, an upper bound)");
+  return in;
+}
+
+std::vector<std::string> studied_range_warnings(const DesignInput& in) {
+  std::vector<std::string> w;
+  auto outside = [&](const char* name, double v, double lo, double hi, const char* unit) {
+    if (v < lo || v > hi)
+      w.push_back(fmt::format("{} = {:g}{} is outside the paper's studied range {:g}-{:g}{} (sec. 2.1): "
+                              "the prediction is an extrapolation",
+                              name, v, unit, lo, hi, unit));
+  };
+  outside("slope_deg", in.slope_deg, 8.5, 48.0, " deg");
+  outside("d", in.chain.d_m, 0.02, 0.06, " m");
+  if (in.mu_b) outside("mu_b", *in.mu_b, 0.0315, 0.72, "");
+  if (in.mu) outside("mu", *in.mu, 0.25, 0.72, "");
+  if (in.mu_b && in.mu && *in.mu_b > *in.mu)
+    w.push_back(fmt::format("mu_b/mu = {:.3g} > 1: the paper studied mu_b/mu <= 1 only (sec. 2.1)", *in.mu_b / *in.mu));
+  return w;
+}
+
+DesignResult size_dam(const DesignInput& input, const ScalingCoefficients& coefficients) {
+  DesignResult r;
+  r.input = input;
+  r.coefficients = coefficients;
+  const ChainStatus status =
+      evaluate_chain(input.chain, {coefficients.alpha, coefficients.beta, coefficients.gamma}, r.out);
+  const ChainOutput& o = r.out;
+  if (status == ChainStatus::subcritical)
+    throw NoJumpError(fmt::format("no standing jump: incoming flow is subcritical, F = {:.6g} <= 1 "
+                                  "(F = u/sqrt(g h phi cos zeta), eq. 2.2; a jump needs F > 1)",
+                                  o.froude));
+  const BalanceInput bal{o.froude_classic * o.froude_classic, o.density_ratio, o.lambda, input.chain.k};
+  r.root_choice = explain_root_choice(bal, o.balance);
+  if (status != ChainStatus::ok)
+    throw NoJumpError(fmt::format("no standing jump balances: augmented Belanger with F = {:.6g}, L/h = {:.6g}, "
+                                  "lambda = {:.6g}, R = {:.6g}, k = {:g}: {}",
+                                  o.froude, o.length_over_h, o.lambda, o.density_ratio, input.chain.k, r.root_choice));
+  r.warnings = studied_range_warnings(input);
+  if (coefficients.provisional)
+    r.warnings.push_back(fmt::format("coefficients '{}' are PROVISIONAL: derived from facts the paper states, not "
+                                     "fitted to simulations ({}); treat L and the heights as indicative",
+                                     coefficients.name, coefficients.source_file));
+  if (input.dim == Dimension::two_d && o.length_over_h > 25)
+    r.warnings.push_back(fmt::format("L/h = {:.3g} > 25: in 2-D the paper's predictions are not good above 25 "
+                                     "(sec. 4.3)", o.length_over_h));
+  if (input.dim == Dimension::three_d && (o.length_over_h < 6 || o.length_over_h > 15))
+    r.warnings.push_back(fmt::format("L/h = {:.3g} is outside the 3-D range the paper measured, about 6-15 (sec. 4.3)",
+                                     o.length_over_h));
+  if (o.froude_classic <= 1)
+    r.warnings.push_back(fmt::format("Fr = {:.4g} <= 1: the classic Belanger relation (incompressible) has no jump "
+                                     "here; its height ratio {:.4g} is shown for comparison only",
+                                     o.froude_classic, o.height_ratio_classic));
+  if (o.balance.condition_number > 1e6)
+    r.warnings.push_back(fmt::format("the balance root is ill-conditioned (condition number {:.3g}): H is sensitive "
+                                     "to the inputs",
+                                     o.balance.condition_number));
+  return r;
+}
+
+}  // namespace granjump

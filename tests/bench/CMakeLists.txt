@@ -1,0 +1,10 @@
+# Benchmarks (Google Benchmark and scripts that print figures). Built, never run by ctest.
+find_package(benchmark REQUIRED)
+
+# granjump_benchmark(<name> <source>...)
+function(granjump_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE granjump::granjump granjump_warnings benchmark::benchmark)
+endfunction()
+
+granjump_benchmark(bench_chain chain_benchmark.cpp)

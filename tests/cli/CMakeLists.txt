@@ -1,0 +1,34 @@
+# End-to-end tests of the granjump command: exit codes and the lines a user reads.
+set(GJ $<TARGET_FILE:granjump_cli>)
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect.sh)
+set(EX ${PROJECT_SOURCE_DIR}/examples)
+
+# granjump_cli_test(<name> <exit code> <regex> <args>...)
+function(granjump_cli_test name rc regex)
+  add_test(NAME cli.${name} COMMAND ${EXPECT} ${rc} ${regex} ${GJ} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endfunction()
+
+set(REF3 --coefficients ${CMAKE_CURRENT_SOURCE_DIR}/reference-3d.toml)
+granjump_cli_test(size_demo 0 "required dam height +[0-9.]+ m" size --case ${EX}/catching-dam.toml)
+granjump_cli_test(size_text 0 "required dam height +7\\.71 m" size --case ${EX}/catching-dam.toml ${REF3})
+granjump_cli_test(size_brief 0 "^required dam height 7\\.710 m" size --case ${EX}/catching-dam.toml --format brief ${REF3})
+granjump_cli_test(size_json_keys 0 "\"required_height_m\": 7\\.71"
+  size --case ${EX}/catching-dam.toml --format json ${REF3})
+granjump_cli_test(size_json_provisional 0 "\"status\": \"provisional\""
+  size --case ${EX}/catching-dam.toml --format json)
+granjump_cli_test(size_flags_only 0 "height behind the jump h2 +0\\.9789 m"
+  size --dim 2d --h 0.2 --u 3 --phi 0.5 --slope-deg 24 --d 0.04 --mu-b 0.24 --coefficients ${PROJECT_SOURCE_DIR}/tests/cli/reference-2d.toml)
+granjump_cli_test(size_flag_overrides_file 0 "thickness h +2 m" size --case ${EX}/catching-dam.toml --h 2)
+granjump_cli_test(size_subcritical 3 "no standing jump: incoming flow is subcritical, F = 0\\.46"
+  size --case ${EX}/catching-dam.toml --u 1)
+granjump_cli_test(size_negative_h 2 "h \\(--h\\) = -1 m: out of range, expected h > 0 m"
+  size --case ${EX}/catching-dam.toml --h -1)
+granjump_cli_test(size_nan 2 "phi \\(--phi\\) = nan" size --case ${EX}/catching-dam.toml --phi nan)
+granjump_cli_test(size_unparsable 2 "Could not convert: --u = abc: expected a number"
+  size --case ${EX}/catching-dam.toml --u abc)
+granjump_cli_test(size_missing_case 2 "no such file" size --case ${EX}/does-not-exist.toml)
+granjump_cli_test(size_missing_field 2 "missing input 'u'" size --h 1 --phi 0.5 --slope-deg 30 --d 0.04 --mu-b 0.3)
+granjump_cli_test(size_bad_dim 2 "dim \\(--dim\\) = '4d'" size --case ${EX}/catching-dam.toml --dim 4d)
+granjump_cli_test(size_unknown_set 2 "no such coefficient set" size --case ${EX}/catching-dam.toml --coefficients nope)
+granjump_cli_test(size_no_subcommand 2 "subcommand" )

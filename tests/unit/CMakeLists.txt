@@ -1,0 +1,4 @@
+# One test executable per library module; add a line per new module.
+granjump_unit_test(core_test core/flow_test.cpp core/scaling_law_test.cpp core/jump_balance_test.cpp
+  core/coefficients_test.cpp)
+granjump_unit_test(design_test design/dam_test.cpp design/case_file_test.cpp)

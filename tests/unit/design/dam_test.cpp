@@ -1,0 +1,158 @@
+#include "granjump/design/dam.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "granjump/core/errors.h"
+
+using namespace granjump;
+
+namespace {
+
+ScalingCoefficients coefficients(double alpha, double beta, Dimension dim) {
+  ScalingCoefficients c;
+  c.name = "test";
+  c.dim = dim;
+  c.provisional = false;
+  c.alpha = alpha;
+  c.beta = beta;
+  c.gamma = alpha * beta;
+  c.provenance = "unit test";
+  return c;
+}
+
+DesignCase catching_dam_case() {
+  DesignCase c;
+  c.dim = "3d";
+  c.h = 1.2, c.u = 14, c.phi = 0.45, c.slope_deg = 30, c.d = 0.04, c.mu_b = 0.35, c.mu = 0.54;
+  c.snow_depth = 0.5, c.freeboard = 0.5, c.runup_lambda = 1.5;
+  return c;
+}
+
+}  // namespace
+
+// Reference values from an independent NumPy implementation (np.roots on the cubic of DESIGN.md).
+TEST(SizeDam, ReferenceCase3D) {
+  const DesignResult r = size_dam(resolve_design_input(catching_dam_case()),
+                                  coefficients(38.500879, 1.323335, Dimension::three_d));
+  const ChainOutput& o = r.out;
+  EXPECT_NEAR(o.froude, 6.536290355790115, 1e-12);
+  EXPECT_NEAR(o.froude_classic, 4.384676866866895, 1e-12);
+  EXPECT_NEAR(o.froude_basal, 20.88224300929484, 1e-10);
+  EXPECT_NEAR(o.length_over_h, 4.840694518539304, 1e-10);
+  EXPECT_NEAR(o.lambda, 1.1005332018546565, 1e-10);
+  EXPECT_NEAR(o.height_ratio, 5.591678634796138, 1e-10);
+  EXPECT_NEAR(o.downstream_velocity_m_s, 1.7604284228252833, 1e-10);
+  EXPECT_NEAR(o.load_per_width_n_m, 339282.73600166285, 1e-5);
+  EXPECT_NEAR(o.height_ratio_classic, 5.720995294458548, 1e-12);
+  EXPECT_NEAR(o.criterion_height_m[2], 7.659870880054366, 1e-12);
+  EXPECT_EQ(o.governing, DamCriterion::jump_augmented);
+  EXPECT_NEAR(o.required_height_m, 7.710014361755365, 1e-10);
+}
+
+TEST(SizeDam, ReferenceCase2DDefaults) {
+  DesignCase c;
+  c.dim = "2d";
+  c.h = 0.2, c.u = 3.0, c.phi = 0.5, c.slope_deg = 24, c.d = 0.04, c.mu_b = 0.24;
+  const DesignInput in = resolve_design_input(c);
+  EXPECT_EQ(in.chain.phi_down, 0.83);  // 2-D random close packing (sec. 2.2)
+  EXPECT_EQ(in.chain.mu_eff, 0.24);    // mu_eff defaults to mu_b
+  const DesignResult r = size_dam(in, coefficients(33.808164, 1.289377, Dimension::two_d));
+  EXPECT_NEAR(r.out.length_over_h, 15.997954420293988, 1e-9);
+  EXPECT_NEAR(r.out.height_ratio, 4.894354444694081, 1e-9);
+  EXPECT_NEAR(r.out.load_per_width_n_m, 9186.123290698391, 1e-6);
+}
+
+TEST(SizeDam, EnergyCriterionGovernsFastThinFlows) {
+  DesignCase c = catching_dam_case();
+  c.runup_lambda = 1.0;
+  c.u = 30;
+  const DesignResult r = size_dam(resolve_design_input(c), coefficients(38.5, 1.32, Dimension::three_d));
+  EXPECT_EQ(r.out.governing, DamCriterion::energy_runup);
+  EXPECT_NEAR(r.out.required_height_m, 900 / (2 * 9.81) + 1.0, 1e-12);
+}
+
+TEST(SizeDam, SubcriticalIsNoJumpError) {
+  DesignCase c = catching_dam_case();
+  c.u = 1.0;
+  try {
+    size_dam(resolve_design_input(c), coefficients(38.5, 1.32, Dimension::three_d));
+    FAIL();
+  } catch (const NoJumpError& e) {
+    EXPECT_NE(std::string(e.what()).find("subcritical, F = "), std::string::npos) << e.what();
+  }
+}
+
+TEST(SizeDam, InputErrorsNameFieldValueAndRange) {
+  struct Bad {
+    std::optional<double> DesignCase::*member;
+    double value;
+    const char* expect;
+  };
+  const Bad cases[] = {{&DesignCase::h, 0, "h = 0 m"},
+                       {&DesignCase::h, NAN, "h = nan"},
+                       {&DesignCase::phi, 1.0, "0 < phi < 1"},
+                       {&DesignCase::phi, -0.1, "phi = -0.1"},
+                       {&DesignCase::phi_down, 0.3, "phi <= phi_down < 1"},
+                       {&DesignCase::slope_deg, 90, "0 < slope_deg < 90"},
+                       {&DesignCase::slope_deg, 0, "slope_deg = 0"},
+                       {&DesignCase::d, 2.0, "0 < d < h"},
+                       {&DesignCase::k, -1, "k > 0"},
+                       {&DesignCase::runup_lambda, 0.5, "runup_lambda >= 1"},
+                       {&DesignCase::snow_depth, -0.1, "snow_depth >= 0"},
+                       {&DesignCase::u, INFINITY, "u = inf"}};
+  for (const Bad& b : cases) {
+    DesignCase c = catching_dam_case();
+    c.*(b.member) = b.value;
+    try {
+      resolve_design_input(c);
+      ADD_FAILURE() << b.expect;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(b.expect), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(SizeDam, MissingRequiredFieldsAreNamed) {
+  for (auto member : {&DesignCase::h, &DesignCase::u, &DesignCase::phi, &DesignCase::slope_deg, &DesignCase::d}) {
+    DesignCase c = catching_dam_case();
+    c.*member = std::nullopt;
+    EXPECT_THROW(resolve_design_input(c), InputError);
+  }
+  DesignCase c = catching_dam_case();
+  c.mu_b = std::nullopt;
+  try {
+    resolve_design_input(c);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mu_b"), std::string::npos);
+  }
+  c.dim = "4d";
+  EXPECT_THROW(resolve_design_input(c), InputError);
+}
+
+TEST(SizeDam, WarnsOutsideStudiedRanges) {
+  DesignCase c = catching_dam_case();
+  c.slope_deg = 55;
+  c.mu_b = 0.8;
+  const auto w = studied_range_warnings(resolve_design_input(c));
+  ASSERT_EQ(w.size(), 3u);  // slope, mu_b, mu_b/mu > 1
+  EXPECT_NE(w[0].find("slope_deg = 55"), std::string::npos);
+  EXPECT_NE(w[0].find("8.5-48"), std::string::npos);
+}
+
+TEST(SizeDam, JsonHasTheDocumentedKeys) {
+  const DesignResult r = size_dam(resolve_design_input(catching_dam_case()),
+                                  coefficients(38.5, 1.32, Dimension::three_d));
+  const auto j = nlohmann::json::parse(r.to_json());
+  for (const char* path : {"/froude/F", "/froude/Fr", "/froude/Fs", "/jump/length_m", "/jump/length_over_h",
+                           "/jump/length_over_d", "/jump/height_ratio", "/jump/height_ratio_belanger",
+                           "/jump/downstream_height_m", "/jump/downstream_velocity_m_s", "/jump/downstream_froude",
+                           "/dam/required_height_m", "/dam/governing_criterion", "/dam/load_per_width_n_m",
+                           "/coefficients/name", "/coefficients/alpha", "/coefficients/beta",
+                           "/coefficients/gamma", "/warnings"})
+    EXPECT_TRUE(j.contains(nlohmann::json::json_pointer(path))) << path;
+  EXPECT_NEAR(j["jump"]["length_over_h"].get<double>() * 1.2, j["jump"]["length_m"].get<double>(), 1e-12);
+}
