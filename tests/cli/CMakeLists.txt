@@ -19,6 +19,10 @@ granjump_cli_test(size_json_provisional 0 "\"status\": \"provisional\""
   size --case ${EX}/catching-dam.toml --format json)
 granjump_cli_test(size_flags_only 0 "height behind the jump h2 +0\\.9789 m"
   size --dim 2d --h 0.2 --u 3 --phi 0.5 --slope-deg 24 --d 0.04 --mu-b 0.24 --coefficients ${PROJECT_SOURCE_DIR}/tests/cli/reference-2d.toml)
+granjump_cli_test(size_lab_chute_2d 0 "L/h = 15\\.998\\), height behind the jump h2 = 0\\.979 m"
+  size --case ${EX}/lab-chute-2d.toml --format brief --coefficients ${CMAKE_CURRENT_SOURCE_DIR}/reference-2d.toml)
+granjump_cli_test(size_guide_runup_governs 0 "governed by energy run-up"
+  size --case ${EX}/catching-dam.toml --u 20 --runup-lambda 1 --format brief)
 granjump_cli_test(size_flag_overrides_file 0 "thickness h +2 m" size --case ${EX}/catching-dam.toml --h 2)
 granjump_cli_test(size_subcritical 3 "no standing jump: incoming flow is subcritical, F = 0\\.46"
   size --case ${EX}/catching-dam.toml --u 1)
