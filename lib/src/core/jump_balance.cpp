@@ -18,31 +18,36 @@ std::array<double, 4> belanger_cubic_coefficients(const BalanceInput& in) {
 namespace {
 
 struct Evaluation {
-  long double value, derivative, magnitude;
+  double value, derivative, magnitude;
 };
 
-Evaluation evaluate(const std::array<double, 4>& a, long double H) {
-  long double p = a[3], dp = 0, mag = std::fabs(static_cast<long double>(a[3]));
+// Horner in double: the rounding error is a few ulps of sum |a_i H^i| (= magnitude), far below the
+// 1e-12 relative residual the solver promises.
+inline Evaluation evaluate(const std::array<double, 4>& a, double H) {
+  double p = a[3], dp = 0, mag = std::fabs(a[3]);
+  const double aH = std::fabs(H);
   for (int i = 2; i >= 0; --i) {
     dp = dp * H + p;
     p = p * H + a[i];
-    mag = mag * std::fabs(H) + std::fabs(static_cast<long double>(a[i]));
+    mag = mag * aH + std::fabs(a[i]);
   }
   return {p, dp, mag};
 }
 
-double polish(const std::array<double, 4>& a, double root) {
-  long double H = root;
-  for (int it = 0; it < 4; ++it) {
-    const Evaluation e = evaluate(a, H);
-    if (e.derivative == 0 || e.value == 0) break;
-    const long double next = H - e.value / e.derivative;
-    if (!std::isfinite(static_cast<double>(next))) break;
-    // Keep the Newton step only if it lowers the residual (double roots converge slowly).
-    if (std::fabs(evaluate(a, next).value) >= std::fabs(e.value)) break;
+// Newton on P from the closed-form root; a step is kept only if it lowers |P| (double roots
+// converge slowly and must not be made worse). Returns the final evaluation.
+inline Evaluation polish(const std::array<double, 4>& a, double& H) {
+  Evaluation e = evaluate(a, H);
+  for (int it = 0; it < 4 && e.value != 0 && e.derivative != 0; ++it) {
+    const double next = H - e.value / e.derivative;
+    if (!std::isfinite(next)) break;
+    const Evaluation en = evaluate(a, next);
+    if (!(std::fabs(en.value) < std::fabs(e.value))) break;
     H = next;
+    e = en;
+    if (std::fabs(e.value) <= 1e-15 * e.magnitude) break;
   }
-  return static_cast<double>(H);
+  return e;
 }
 
 }  // namespace
@@ -52,22 +57,22 @@ BalanceSolution solve_augmented_belanger(const BalanceInput& in) noexcept {
   const auto a = belanger_cubic_coefficients(in);
   double r[3] = {0, 0, 0};
   sol.real_root_count = gsl_poly_solve_cubic(a[2] / a[3], a[1] / a[3], a[0] / a[3], &r[0], &r[1], &r[2]);
-  bool any_above_one = false;
-  for (int i = 0; i < sol.real_root_count; ++i) sol.real_roots[i] = polish(a, r[i]);
+  for (int i = 0; i < sol.real_root_count; ++i) sol.real_roots[i] = r[i];
   const double R2 = in.density_ratio * in.density_ratio;
-  for (int i = sol.real_root_count - 1; i >= 0; --i) {  // largest first
-    const double H = sol.real_roots[i];
+  bool any_above_one = false;
+  for (int i = sol.real_root_count - 1; i >= 0; --i) {  // largest first; polish lazily
+    double& H = sol.real_roots[i];
+    const Evaluation e = polish(a, H);
     if (!(H > 1.0)) continue;
     any_above_one = true;
     const double fr2_down = in.froude_sq / (R2 * H * H * H);
     if (fr2_down < in.k) {
-      const Evaluation e = evaluate(a, H);
       sol.status = BalanceStatus::ok;
       sol.height_ratio = H;
       sol.chosen_index = i;
       sol.downstream_froude_sq = fr2_down;
-      sol.residual_relative = static_cast<double>(std::fabs(e.value) / e.magnitude);
-      sol.condition_number = static_cast<double>(e.magnitude / std::fabs(H * e.derivative));
+      sol.residual_relative = std::fabs(e.value) / e.magnitude;
+      sol.condition_number = e.magnitude / std::fabs(H * e.derivative);
       return sol;
     }
   }

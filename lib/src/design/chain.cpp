@@ -18,15 +18,19 @@ const char* to_string(DamCriterion c) {
 
 ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out) noexcept {
   const double cos_z = std::cos(in.slope_rad);
-  out.froude = froude_mass_holdup(in.u_m_s, in.h_m, in.phi, in.slope_rad);
-  out.froude_minus_one = froude_mass_holdup_minus_one(in.u_m_s, in.h_m, in.phi, in.slope_rad);
-  out.froude_classic = froude_classic(in.u_m_s, in.h_m, in.slope_rad);
+  const double g_cos = gravity_m_s2 * cos_z;
+  const double wave_speed = std::sqrt(g_cos * in.h_m * in.phi);           // sqrt(g h phi cos zeta)
+  out.froude = in.u_m_s / wave_speed;                                      // (2.2)
+  out.froude_minus_one = out.froude < 1.5 ? froude_mass_holdup_minus_one(in.u_m_s, in.h_m, in.phi, in.slope_rad)
+                                          : (in.u_m_s - wave_speed) / wave_speed;  // exact enough away from 1
+  out.froude_classic = in.u_m_s / std::sqrt(g_cos * in.h_m);               // (2.1)
   const double d_over_h = in.d_m / in.h_m;
-  out.slip_velocity_m_s = slip_velocity(c.beta, in.u_m_s, d_over_h, in.phi);  // (4.2)
-  out.froude_basal = froude_basal(out.slip_velocity_m_s, in.d_m, in.slope_rad);
+  const ScalingTerms law = scaling_terms(c.beta, c.gamma, in.phi * d_over_h, out.froude, out.froude_minus_one);
+  out.slip_velocity_m_s = law.slip_over_u * in.u_m_s;                      // (4.2)
+  out.froude_basal = out.slip_velocity_m_s / std::sqrt(g_cos * in.d_m);    // (2.3)
   if (!(out.froude_minus_one > 0)) return out.status = ChainStatus::subcritical;
 
-  out.length_over_h = jump_length_ratio(c.gamma, in.phi, d_over_h, out.froude, out.froude_minus_one);  // (4.4)
+  out.length_over_h = law.length_over_h;                                   // (4.4)
   out.length_over_d = out.length_over_h / d_over_h;
   out.length_m = out.length_over_h * in.h_m;
 

@@ -46,3 +46,15 @@ TEST(ScalingLaw, HighFroudePlateauAndDivergence) {
   const double b = jump_length_over_d(40, 0.5, 8.0, 1 + 2e-6, 2e-6);
   EXPECT_NEAR(a / b, 2.0, 1e-5);
 }
+
+TEST(ScalingLaw, SharedPowerTermsMatchTheSeparateFunctions) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int i = 0; i < 10000; ++i) {
+    const double beta = 0.5 + U(rng), gamma = 10 + 50 * U(rng), phi = 0.05 + 0.8 * U(rng);
+    const double d_over_h = std::pow(10.0, -3 + 3 * U(rng)), Fm1 = std::pow(10.0, -8 + 10 * U(rng));
+    const ScalingTerms t = scaling_terms(beta, gamma, phi * d_over_h, 1 + Fm1, Fm1);
+    ASSERT_NEAR(t.slip_over_u / slip_velocity(beta, 1.0, d_over_h, phi), 1.0, 1e-14);
+    ASSERT_NEAR(t.length_over_h / jump_length_ratio(gamma, phi, d_over_h, 1 + Fm1, Fm1), 1.0, 1e-14);
+  }
+}

@@ -29,14 +29,16 @@ struct BalanceSolution {
   double condition_number = 0;         // sum |a_i H^i| / |H P'(H)|: relative sensitivity of H
   double downstream_froude_sq = 0;     // Fr2^2 = Fr^2/(R^2 H^3)
   int real_root_count = 0;             // real roots of the cubic (1 or 3)
-  std::array<double, 3> real_roots{};  // ascending; only real_root_count are set
+  // Ascending; only real_root_count are set. Roots are Newton-polished from the largest down to the
+  // chosen one (all of them when none qualifies); those below the chosen one are GSL's closed form.
+  std::array<double, 3> real_roots{};
   int chosen_index = -1;
 };
 
 // Cubic coefficients a3..a0 of P(H) (ascending index: a[0] = a0).
 std::array<double, 4> belanger_cubic_coefficients(const BalanceInput& in);
 
-// Solve with GSL's closed-form cubic, polish each root by Newton in long double, choose the root.
+// Solve with GSL's closed-form cubic, polish candidate roots by Newton, choose the physical one.
 // noexcept and allocation-free: safe in the sweep's hot loop.
 BalanceSolution solve_augmented_belanger(const BalanceInput& in) noexcept;
 

@@ -17,6 +17,15 @@ double jump_length_over_d(double gamma, double phi, double h_over_d, double F, d
 // L/h = gamma (phi d/h)^0.6 F / (F - 1), eq. (4.4).
 double jump_length_ratio(double gamma, double phi, double d_over_h, double F, double F_minus_one);
 
+// (4.2) and (4.4) share the power of x = phi d/h: u_s/u = beta x^0.1 and L/h = gamma x^0.6 F/(F-1).
+// One pow instead of two (x^0.6 = (x^0.1)^6) for the sweep's hot loop; equal to the functions above
+// to a few ulps (tested).
+struct ScalingTerms {
+  double slip_over_u;    // u_s/u, eq. (4.2)
+  double length_over_h;  // L/h, eq. (4.4)
+};
+ScalingTerms scaling_terms(double beta, double gamma, double phi_d_over_h, double F, double F_minus_one);
+
 // The paper's exponents (eqs. 4.2-4.4), named so a free-exponent fit can refer to them.
 inline constexpr double slip_exponent = 0.1;          // (4.2)
 inline constexpr double length_phi_exponent = 0.6;    // (4.3)
