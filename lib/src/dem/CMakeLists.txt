@@ -1,0 +1,8 @@
+# dem: the embedded reduced DEM (scene files, grains, engine, periodic chute runs, the standing-jump
+# procedure, snapshots). Uses core/ (errors, constants, atomic files); must not depend on design/.
+target_sources(granjump PRIVATE
+  scene.cpp
+  grains.cpp
+  engine.cpp
+  simulate.cpp
+  standing_jump.cpp)

@@ -1,0 +1,782 @@
+// The embedded DEM engine: see granjump/dem/engine.h for the contact law and the speed measures.
+#include "granjump/dem/engine.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "granjump/core/errors.h"
+
+namespace granjump::dem {
+
+namespace {
+
+// Small fixed-size vectors: V<2> = (x, z), V<3> = (x, y, z); angular velocity W<2> = about y only.
+template <int D> struct V;
+template <> struct V<2> {
+  double x = 0, z = 0;
+};
+template <> struct V<3> {
+  double x = 0, y = 0, z = 0;
+};
+struct W2 {
+  double y = 0;
+};
+template <int D> using W = std::conditional_t<D == 2, W2, V<3>>;
+
+inline V<2> operator+(V<2> a, V<2> b) { return {a.x + b.x, a.z + b.z}; }
+inline V<3> operator+(V<3> a, V<3> b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V<2> operator-(V<2> a, V<2> b) { return {a.x - b.x, a.z - b.z}; }
+inline V<3> operator-(V<3> a, V<3> b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline V<2> operator*(double s, V<2> a) { return {s * a.x, s * a.z}; }
+inline V<3> operator*(double s, V<3> a) { return {s * a.x, s * a.y, s * a.z}; }
+inline W2 operator*(double s, W2 a) { return {s * a.y}; }
+inline W2 operator+(W2 a, W2 b) { return {a.y + b.y}; }
+inline double dot(V<2> a, V<2> b) { return a.x * b.x + a.z * b.z; }
+inline double dot(V<3> a, V<3> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+// omega x n
+inline V<2> cross(W2 w, V<2> n) { return {w.y * n.z, -w.y * n.x}; }
+inline V<3> cross(V<3> a, V<3> b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+// n x F (a torque per unit lever arm)
+inline W2 cross_nf(V<2> n, V<2> f) { return {n.z * f.x - n.x * f.z}; }
+inline V<3> cross_nf(V<3> n, V<3> f) { return cross(n, f); }
+
+constexpr int max_threads = 256;
+
+}  // namespace
+
+EngineConfig EngineConfig::from_scene(const Scene& s) {
+  EngineConfig c;
+  c.dim = s.dim;
+  c.dt_s = s.run.dt_s;
+  c.slope_deg = s.slope_deg;
+  c.periodic_x = s.kind == SceneKind::periodic_chute;
+  c.length_x_m = s.chute_length_m;
+  c.width_y_m = s.width_m;
+  c.grains = s.grains;
+  c.mu_b = s.mu_b;
+  c.mu_w = s.mu_w;
+  c.threads = s.run.threads;
+  c.skin_m = s.run.skin_over_d * s.grains.d_m;
+  return c;
+}
+
+class Engine::Impl {
+ public:
+  EngineConfig cfg;
+  GrainState g;
+  std::vector<double> inv_m, inv_I, mass;
+  double beta_fac = 0;  // (-ln e)/sqrt(pi^2 + ln^2 e)
+  double gx = 0, gz = 0;
+  int threads = 1;
+  // forces: per thread, per component (fx, fy, fz, tx, ty, tz), size N each
+  std::vector<std::vector<double>> buf[max_threads];
+  std::vector<double> fx, fy, fz, tx, ty, tz;
+  std::vector<double> dispx, dispy, dispz;
+  std::vector<double> imgx;  // periodic images crossed along x (for the potential energy in --check)
+  // half Verlet list (CSR)
+  std::vector<std::size_t> row_start;
+  std::vector<int> nbr;
+  std::vector<double> hx, hy, hz;  // tangential history per pair entry
+  std::vector<std::size_t> row_split;  // thread t handles rows [row_split[t], row_split[t+1])
+  // base and plate history per grain (3 comps each; 2-D uses x, z)
+  std::vector<double> bhx, bhy, bhz;
+  std::vector<Plate> plates;
+  std::vector<std::vector<double>> phx, phy, phz;
+  // cell list
+  std::vector<int> cell_head, cell_next;
+  bool need_rebuild = true, need_forces = true;
+  std::vector<long> old_of;  // new index -> old index (after removal/insertion), empty: identity
+  double time = 0;
+  EngineStats stats;
+  bool budget_on = false;
+  Budget bud;
+  double part_overlap[max_threads] = {};
+  double part_diss[max_threads] = {};
+  std::size_t part_contacts[max_threads] = {};
+  std::int64_t part_worst[max_threads] = {};
+  long error_step = -1;
+  std::string error;
+
+  void derive() {
+    const std::size_t n = g.size();
+    mass.resize(n), inv_m.resize(n), inv_I.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = g.r[i];
+      mass[i] = cfg.grains.rho_p * 4.0 / 3.0 * pi * r * r * r;  // sphere mass [kg]
+      inv_m[i] = 1.0 / mass[i];
+      inv_I[i] = 1.0 / (0.4 * mass[i] * r * r);  // sphere inertia 0.4 m r^2
+    }
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &dispx, &dispy, &dispz, &bhx, &bhy, &bhz, &imgx}) v->resize(n, 0.0);
+    for (auto& p : phx) p.resize(n, 0.0);
+    for (auto& p : phy) p.resize(n, 0.0);
+    for (auto& p : phz) p.resize(n, 0.0);
+    for (int t = 0; t < threads; ++t) {
+      buf[t].resize(6);
+      for (auto& b : buf[t]) b.assign(n, 0.0);
+    }
+  }
+
+  double wrap(double v, double L) const {
+    if (v >= L) return v - L * std::floor(v / L);
+    if (v < 0) return v - L * std::floor(v / L);
+    return v;
+  }
+
+  template <int D, bool PX, bool FR> void rebuild();
+  template <int D, bool PX, bool FR, bool BUD> void forces();
+  template <int D, bool PX, bool FR, bool BUD> void run(long n);
+  void check_state(long step_index);
+};
+
+// ---- neighbour list -----------------------------------------------------------------------------------
+template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
+  const std::size_t n = g.size();
+  const double Lx = cfg.length_x_m, Ly = cfg.width_y_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    if constexpr (PX) {
+      const double w = wrap(g.x[i], Lx);
+      imgx[i] += std::round((g.x[i] - w) / Lx);
+      g.x[i] = w;
+    }
+    if constexpr (D == 3) g.y[i] = wrap(g.y[i], Ly);
+    dispx[i] = dispy[i] = dispz[i] = 0.0;
+  }
+  double r_max = 0, xmin = 1e300, xmax = -1e300, zmin = 1e300, zmax = -1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    r_max = std::max(r_max, g.r[i]);
+    xmin = std::min(xmin, g.x[i]), xmax = std::max(xmax, g.x[i]);
+    zmin = std::min(zmin, g.z[i]), zmax = std::max(zmax, g.z[i]);
+  }
+  if (n == 0) xmin = xmax = zmin = zmax = 0;
+  const double cut = 2.0 * r_max + cfg.skin_m;
+  int ncx, ncy = 1, ncz;
+  double x0 = xmin, csx = cut, csy = cut;
+  if constexpr (PX) {
+    ncx = std::max(1, static_cast<int>(std::floor(Lx / cut)));
+    if (ncx < 3)
+      throw InputError(fmt::format("periodic length {} m is shorter than 3 neighbour cells of {} m", Lx, cut));
+    csx = Lx / ncx, x0 = 0;
+  } else {
+    ncx = std::max(1, std::min(100000, static_cast<int>((xmax - xmin) / cut) + 1));
+  }
+  if constexpr (D == 3) {
+    ncy = std::max(1, static_cast<int>(std::floor(Ly / cut)));
+    if (ncy < 3)
+      throw InputError(fmt::format("periodic width {} m is narrower than 3 neighbour cells of {} m", Ly, cut));
+    csy = Ly / ncy;
+  }
+  ncz = std::max(1, std::min(100000, static_cast<int>((zmax - zmin) / cut) + 1));
+  const std::size_t ncell = static_cast<std::size_t>(ncx) * ncy * ncz;
+  cell_head.assign(ncell, -1);
+  cell_next.assign(n, -1);
+  std::vector<int> cx(n), cy(n, 0), cz(n);
+  for (std::size_t k = n; k-- > 0;) {  // reversed so each cell lists grains in increasing index
+    int ix = static_cast<int>((g.x[k] - x0) / csx);
+    ix = std::clamp(ix, 0, ncx - 1);
+    int iz = std::clamp(static_cast<int>((g.z[k] - zmin) / cut), 0, ncz - 1);
+    int iy = 0;
+    if constexpr (D == 3) iy = std::clamp(static_cast<int>(g.y[k] / csy), 0, ncy - 1);
+    cx[k] = ix, cy[k] = iy, cz[k] = iz;
+    const std::size_t c = (static_cast<std::size_t>(iz) * ncy + iy) * ncx + ix;
+    cell_next[k] = cell_head[c];
+    cell_head[c] = static_cast<int>(k);
+  }
+  // old list, for carrying the tangential history over
+  std::vector<std::size_t> o_start;
+  std::vector<int> o_nbr;
+  std::vector<double> o_hx, o_hy, o_hz;
+  if constexpr (FR) {
+    o_start.swap(row_start), o_nbr.swap(nbr), o_hx.swap(hx), o_hy.swap(hy), o_hz.swap(hz);
+  }
+  auto old_hist = [&](long a, long b, double& h0, double& h1, double& h2) {
+    h0 = h1 = h2 = 0;
+    if (a < 0 || b < 0 || o_start.empty()) return;
+    double sign = 1;
+    if (a > b) std::swap(a, b), sign = -1;
+    if (static_cast<std::size_t>(a) + 1 >= o_start.size()) return;
+    for (std::size_t k = o_start[a]; k < o_start[a + 1]; ++k)
+      if (o_nbr[k] == b) {
+        h0 = sign * o_hx[k], h2 = sign * o_hz[k];
+        if constexpr (D == 3) h1 = sign * o_hy[k];
+        return;
+      }
+  };
+  const double skin = cfg.skin_m;
+  std::vector<std::vector<int>> rows_tmp(threads);
+  std::vector<std::vector<std::size_t>> counts(threads);
+  row_start.assign(n + 1, 0);
+  // Pass 1 (parallel over contiguous blocks of i): candidate neighbours j > i within r_i + r_j + skin.
+  std::vector<std::size_t> block(threads + 1);
+  for (int t = 0; t <= threads; ++t) block[t] = n * t / threads;
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    auto& rows = rows_tmp[t];
+    rows.clear();
+    for (std::size_t i = block[t]; i < block[t + 1]; ++i) {
+      const std::size_t before = rows.size();
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int iz = cz[i] + dz;
+        if (iz < 0 || iz >= ncz) continue;
+        for (int dy = (D == 3 ? -1 : 0); dy <= (D == 3 ? 1 : 0); ++dy) {
+          int iy = cy[i] + dy;
+          if constexpr (D == 3) iy = (iy + ncy) % ncy;
+          for (int dx = -1; dx <= 1; ++dx) {
+            int ix = cx[i] + dx;
+            if constexpr (PX) ix = (ix + ncx) % ncx;
+            else if (ix < 0 || ix >= ncx) continue;
+            const std::size_t c = (static_cast<std::size_t>(iz) * ncy + iy) * ncx + ix;
+            for (int j = cell_head[c]; j >= 0; j = cell_next[j]) {
+              if (static_cast<std::size_t>(j) <= i) continue;
+              double ddx = g.x[i] - g.x[j];
+              if constexpr (PX) {
+                if (ddx > 0.5 * Lx) ddx -= Lx;
+                else if (ddx < -0.5 * Lx) ddx += Lx;
+              }
+              double ddy = 0;
+              if constexpr (D == 3) {
+                ddy = g.y[i] - g.y[j];
+                if (ddy > 0.5 * Ly) ddy -= Ly;
+                else if (ddy < -0.5 * Ly) ddy += Ly;
+              }
+              const double ddz = g.z[i] - g.z[j];
+              const double rc = g.r[i] + g.r[j] + skin;
+              if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc) rows.push_back(j);
+            }
+          }
+        }
+      }
+      std::sort(rows.begin() + static_cast<long>(before), rows.end());
+      row_start[i + 1] = rows.size() - before;  // count for now
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
+  nbr.resize(row_start[n]);
+  for (int t = 0; t < threads; ++t)
+    std::copy(rows_tmp[t].begin(), rows_tmp[t].end(), nbr.begin() + static_cast<long>(row_start[block[t]]));
+  if constexpr (FR) {
+    hx.assign(nbr.size(), 0.0), hz.assign(nbr.size(), 0.0);
+    if constexpr (D == 3) hy.assign(nbr.size(), 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+        const long a = old_of.empty() ? static_cast<long>(i) : old_of[i];
+        const long b = old_of.empty() ? nbr[k] : old_of[nbr[k]];
+        double h0, h1, h2;
+        old_hist(a, b, h0, h1, h2);
+        hx[k] = h0, hz[k] = h2;
+        if constexpr (D == 3) hy[k] = h1;
+      }
+  }
+  old_of.clear();
+  // split rows among threads with equal pair counts
+  row_split.assign(threads + 1, n);
+  row_split[0] = 0;
+  {
+    std::size_t i = 0;
+    for (int t = 1; t < threads; ++t) {
+      const std::size_t target = nbr.size() * t / threads;
+      while (i < n && row_start[i] < target) ++i;
+      row_split[t] = i;
+    }
+  }
+  ++stats.rebuilds;
+  need_rebuild = false;
+}
+
+// ---- forces -----------------------------------------------------------------------------------------
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
+  const std::size_t n = g.size();
+  const double Lx = cfg.length_x_m, Ly = cfg.width_y_m;
+  const double dt = cfg.dt_s;
+  const bool fixed_k = cfg.grains.kn_n_m > 0;
+  const double kn_fixed = cfg.grains.kn_n_m, E = cfg.grains.E_pa;
+  const double ktk = cfg.grains.kt_over_kn, mu = cfg.grains.mu, mu_b = cfg.mu_b, mu_w = cfg.mu_w;
+  const double bf = beta_fac;
+  const int T = threads;
+  const std::size_t np = plates.size();
+#pragma omp parallel num_threads(T)
+  {
+    const int t = omp_get_thread_num();
+    auto& B = buf[t];
+    double* bfx = B[0].data();
+    double* bfy = B[1].data();
+    double* bfz = B[2].data();
+    double* btx = B[3].data();
+    double* bty = B[4].data();
+    double* btz = B[5].data();
+    std::fill(B[0].begin(), B[0].end(), 0.0);
+    std::fill(B[2].begin(), B[2].end(), 0.0);
+    std::fill(B[4].begin(), B[4].end(), 0.0);
+    if constexpr (D == 3) {
+      std::fill(B[1].begin(), B[1].end(), 0.0);
+      std::fill(B[3].begin(), B[3].end(), 0.0);
+      std::fill(B[5].begin(), B[5].end(), 0.0);
+    }
+    double max_ov = 0, diss = 0;
+    std::int64_t worst_id = -1;
+    std::size_t ncontact = 0;
+    const double* X = g.x.data();
+    const double* Y = g.y.data();
+    const double* Z = g.z.data();
+    const double* VX = g.vx.data();
+    const double* VY = g.vy.data();
+    const double* VZ = g.vz.data();
+    const double* WX = g.wx.data();
+    const double* WY = g.wy.data();
+    const double* WZ = g.wz.data();
+    const double* R = g.r.data();
+    auto pos = [&](std::size_t i) {
+      if constexpr (D == 2) return V<2>{X[i], Z[i]};
+      else return V<3>{X[i], Y[i], Z[i]};
+    };
+    auto vel = [&](std::size_t i) {
+      if constexpr (D == 2) return V<2>{VX[i], VZ[i]};
+      else return V<3>{VX[i], VY[i], VZ[i]};
+    };
+    auto omg = [&](std::size_t i) {
+      if constexpr (D == 2) return W2{WY[i]};
+      else return V<3>{WX[i], WY[i], WZ[i]};
+    };
+    auto add_f = [&](std::size_t i, V<D> f) {
+      bfx[i] += f.x, bfz[i] += f.z;
+      if constexpr (D == 3) bfy[i] += f.y;
+    };
+    auto add_t = [&](std::size_t i, W<D> w) {
+      if constexpr (D == 2) bty[i] += w.y;
+      else btx[i] += w.x, bty[i] += w.y, btz[i] += w.z;
+    };
+    // grain-grain contacts, rows of this thread (each pair once; forces on both grains)
+    for (std::size_t i = row_split[t]; i < row_split[t + 1]; ++i) {
+      const V<D> pi_ = pos(i);
+      const double ri = R[i];
+      for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+        const std::size_t j = static_cast<std::size_t>(nbr[k]);
+        V<D> d = pi_ - pos(j);
+        if constexpr (PX) {
+          if (d.x > 0.5 * Lx) d.x -= Lx;
+          else if (d.x < -0.5 * Lx) d.x += Lx;
+        }
+        if constexpr (D == 3) {
+          if (d.y > 0.5 * Ly) d.y -= Ly;
+          else if (d.y < -0.5 * Ly) d.y += Ly;
+        }
+        const double rs = ri + R[j];
+        const double r2 = dot(d, d);
+        if (r2 >= rs * rs) {
+          if constexpr (FR) {
+            hx[k] = 0, hz[k] = 0;
+            if constexpr (D == 3) hy[k] = 0;
+          }
+          continue;
+        }
+        ++ncontact;
+        const double dist = std::sqrt(r2);
+        const double delta = rs - dist;  // overlap [m]
+        if (delta > max_ov) max_ov = delta, worst_id = g.id[i];
+        const V<D> nrm = (1.0 / dist) * d;  // from j to i
+        const double meff = 1.0 / (inv_m[i] + inv_m[j]);
+        const double kn = fixed_k ? kn_fixed : 2.0 * E * ri * R[j] / rs;  // series k_n (sec. 2.1)
+        const double cn = 2.0 * std::sqrt(meff * kn) * bf;                 // dashpot from e
+        const V<D> vrel = vel(i) - vel(j);
+        const double vn = dot(vrel, nrm);
+        double fn = kn * delta - cn * vn;  // [N], repulsive positive
+        if (fn < 0) fn = 0;                 // no attractive normal force
+        if constexpr (BUD) diss += (fn > 0 ? cn * vn * vn : kn * delta * vn) * dt;  // dashpot work
+        V<D> F = fn * nrm;
+        if constexpr (FR) {
+          const V<D> vt0 = vrel - vn * nrm;
+          const V<D> vt = vt0 - cross(ri * omg(i) + R[j] * omg(j), nrm);
+          V<D> xi;
+          if constexpr (D == 2) xi = V<2>{hx[k], hz[k]};
+          else xi = V<3>{hx[k], hy[k], hz[k]};
+          xi = xi + dt * vt;
+          xi = xi - dot(xi, nrm) * nrm;  // keep the spring in the tangent plane
+          const double kt = ktk * kn;
+          V<D> Ft = (-kt) * xi;
+          const double ft2 = dot(Ft, Ft), cap = mu * fn;
+          if (ft2 > cap * cap) {
+            const double ft = std::sqrt(ft2);
+            if constexpr (BUD) diss += 0.5 * kt * (dot(xi, xi) - (cap / kt) * (cap / kt));
+            Ft = (cap / ft) * Ft;  // Coulomb cap mu |F_n|
+            xi = (-1.0 / kt) * Ft;
+          }
+          hx[k] = xi.x, hz[k] = xi.z;
+          if constexpr (D == 3) hy[k] = xi.y;
+          F = F + Ft;
+          const W<D> tq = cross_nf(nrm, Ft);
+          add_t(i, (-ri) * tq);
+          add_t(j, (-R[j]) * tq);
+        }
+        add_f(i, F);
+        add_f(j, (-1.0) * F);
+      }
+    }
+#pragma omp barrier
+    // reduction in thread order, then walls and gravity (per grain: deterministic)
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
+      for (int u = 0; u < T; ++u) {
+        sx += buf[u][0][i], sz += buf[u][2][i], qy += buf[u][4][i];
+        if constexpr (D == 3) sy += buf[u][1][i], qx += buf[u][3][i], qz += buf[u][5][i];
+      }
+      const double m = mass[i], ri = R[i];
+      sx += m * gx, sz += m * gz;  // gravity in the chute frame
+      auto wall = [&](V<D> nrm, double delta, double kn, double mu_wall, double& h0, double& h1, double& h2) {
+        // grain-wall contact: same normal law, the grain's own mass as effective mass
+        const double cn = 2.0 * std::sqrt(m * kn) * bf;
+        const V<D> vrel = vel(i);
+        const double vn = dot(vrel, nrm);
+        double fn = kn * delta - cn * vn;
+        if (fn < 0) fn = 0;
+        if constexpr (BUD) diss += (fn > 0 ? cn * vn * vn : kn * delta * vn) * dt;
+        V<D> F = fn * nrm;
+        const V<D> vt = vrel - vn * nrm - cross(ri * omg(i), nrm);
+        V<D> xi;
+        if constexpr (D == 2) xi = V<2>{h0, h2};
+        else xi = V<3>{h0, h1, h2};
+        xi = xi + dt * vt;
+        xi = xi - dot(xi, nrm) * nrm;
+        const double kt = ktk * kn;
+        V<D> Ft = (-kt) * xi;
+        const double ft2 = dot(Ft, Ft), cap = mu_wall * fn;
+        if (ft2 > cap * cap) {
+          const double ft = std::sqrt(ft2);
+          if constexpr (BUD) diss += 0.5 * kt * (dot(xi, xi) - (cap / kt) * (cap / kt));
+          Ft = (ft > 0 ? cap / ft : 0.0) * Ft;
+          xi = (-1.0 / kt) * Ft;
+        }
+        h0 = xi.x, h2 = xi.z;
+        if constexpr (D == 3) h1 = xi.y;
+        F = F + Ft;
+        const W<D> tq = (-ri) * cross_nf(nrm, Ft);
+        sx += F.x, sz += F.z;
+        if constexpr (D == 3) sy += F.y, qx += tq.x, qy += tq.y, qz += tq.z;
+        else qy += tq.y;
+      };
+      const double kw = fixed_k ? kn_fixed : E * ri;  // wall = a grain of the same radius in series (E d_i/2)
+      if (cfg.base && Z[i] < ri) {
+        V<D> nb;
+        nb.z = 1.0;
+        if (ri - Z[i] > max_ov) max_ov = ri - Z[i], worst_id = g.id[i];
+        wall(nb, ri - Z[i], kw, mu_b, bhx[i], bhy[i], bhz[i]);
+      } else {
+        bhx[i] = bhy[i] = bhz[i] = 0;
+      }
+      for (std::size_t p = 0; p < np; ++p) {
+        const double px = plates[p].x_m, pz = std::max(Z[i], plates[p].z_low_m);
+        const double ddx = X[i] - px, ddz = Z[i] - pz;
+        const double r2 = ddx * ddx + ddz * ddz;
+        if (r2 >= ri * ri || r2 == 0) {
+          phx[p][i] = phy[p][i] = phz[p][i] = 0;
+          continue;
+        }
+        const double dist = std::sqrt(r2);
+        V<D> nw;
+        nw.x = ddx / dist, nw.z = ddz / dist;
+        if (ri - dist > max_ov) max_ov = ri - dist, worst_id = g.id[i];
+        wall(nw, ri - dist, kw, mu_w, phx[p][i], phy[p][i], phz[p][i]);
+      }
+      fx[i] = sx, fz[i] = sz, ty[i] = qy;
+      if constexpr (D == 3) fy[i] = sy, tx[i] = qx, tz[i] = qz;
+    }
+    part_overlap[t] = max_ov;
+    part_worst[t] = worst_id;
+    part_diss[t] = diss;
+    part_contacts[t] = ncontact;
+  }
+  double mo = 0;
+  std::size_t nc = 0;
+  std::int64_t worst = -1;
+  for (int t = 0; t < T; ++t) {
+    if (part_overlap[t] > mo) mo = part_overlap[t], worst = part_worst[t];
+    nc += part_contacts[t];
+    if constexpr (BUD) bud.dissipated_j += part_diss[t];
+  }
+  const double ov = mo / cfg.grains.d_m;
+  stats.max_overlap_over_d = std::max(stats.max_overlap_over_d, ov);
+  stats.contacts = nc;
+  if (ov > cfg.max_overlap_over_d) {
+    // name the grain with the largest overlap
+    error = fmt::format("runaway overlap at grain id {}: {:.3g} d > {:.3g} d", worst, ov, cfg.max_overlap_over_d);
+  }
+  need_forces = false;
+}
+
+void Engine::Impl::check_state(long step_index) {
+  const std::size_t n = g.size();
+  const double dmean = cfg.grains.d_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = g.x[i] + g.y[i] + g.z[i] + g.vx[i] + g.vy[i] + g.vz[i] + g.wy[i];
+    if (!std::isfinite(s))
+      throw NumericalError(fmt::format("step {} (t = {:.6g} s): grain id {} has a non-finite position or velocity",
+                                       step_index, time, g.id[i]));
+    if (g.z[i] < -dmean || g.z[i] > cfg.z_lost_m)
+      throw NumericalError(fmt::format("step {} (t = {:.6g} s): grain id {} lost at z = {:.4g} m (outside [{:.3g}, "
+                                       "{:.3g}] m)", step_index, time, g.id[i], g.z[i], -dmean, cfg.z_lost_m));
+  }
+}
+
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps) {
+  const std::size_t n = g.size();
+  const double dt = cfg.dt_s, h = 0.5 * cfg.dt_s;
+  const double half_skin2 = 0.25 * cfg.skin_m * cfg.skin_m;
+  if (need_rebuild) rebuild<D, PX, FR>();
+  if (need_forces) forces<D, PX, FR, BUD>();
+  for (long s = 0; s < nsteps; ++s) {
+    // first half kick and drift (velocity Verlet, as LAMMPS fix nve/sphere)
+    double sdx = 0, sdy = 0, sdz = 0;
+    {
+      double* X = g.x.data();
+      double* Y = g.y.data();
+      double* Z = g.z.data();
+      double* VX = g.vx.data();
+      double* VY = g.vy.data();
+      double* VZ = g.vz.data();
+      for (std::size_t i = 0; i < n; ++i) {
+        VX[i] += h * fx[i] * inv_m[i];
+        VZ[i] += h * fz[i] * inv_m[i];
+        g.wy[i] += h * ty[i] * inv_I[i];
+        X[i] += dt * VX[i];
+        Z[i] += dt * VZ[i];
+        dispx[i] += dt * VX[i], dispz[i] += dt * VZ[i];
+        sdx += dispx[i], sdz += dispz[i];
+        if constexpr (D == 3) {
+          VY[i] += h * fy[i] * inv_m[i];
+          g.wx[i] += h * tx[i] * inv_I[i];
+          g.wz[i] += h * tz[i] * inv_I[i];
+          Y[i] += dt * VY[i];
+          dispy[i] += dt * VY[i];
+          sdy += dispy[i];
+        }
+        if constexpr (PX) {
+          if (X[i] >= cfg.length_x_m) X[i] -= cfg.length_x_m, imgx[i] += 1;
+          else if (X[i] < 0) X[i] += cfg.length_x_m, imgx[i] -= 1;
+        }
+        if constexpr (D == 3) {
+          if (Y[i] >= cfg.width_y_m) Y[i] -= cfg.width_y_m;
+          else if (Y[i] < 0) Y[i] += cfg.width_y_m;
+        }
+      }
+    }
+    time += dt;
+    ++stats.steps;
+    // rebuild when a grain moved more than skin/2 relative to the mean displacement (pair distances are
+    // invariant under a common translation, so this is as safe as the absolute criterion)
+    if (n > 0) {
+      const double inv_n = 1.0 / static_cast<double>(n);
+      const double mx = sdx * inv_n, my = sdy * inv_n, mz = sdz * inv_n;
+      double worst = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ex = dispx[i] - mx, ez = dispz[i] - mz;
+        double e2 = ex * ex + ez * ez;
+        if constexpr (D == 3) e2 += (dispy[i] - my) * (dispy[i] - my);
+        worst = std::max(worst, e2);
+      }
+      if (!(worst <= half_skin2)) {
+        if (!std::isfinite(worst)) check_state(stats.steps);
+        rebuild<D, PX, FR>();
+      }
+    }
+    forces<D, PX, FR, BUD>();
+    if (!error.empty()) {
+      check_state(stats.steps);
+      throw NumericalError(fmt::format("step {} (t = {:.6g} s): {} (time step too large or contacts too soft "
+                                       "for these speeds)", stats.steps, time, error));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      g.vx[i] += h * fx[i] * inv_m[i];
+      g.vz[i] += h * fz[i] * inv_m[i];
+      g.wy[i] += h * ty[i] * inv_I[i];
+      if constexpr (D == 3) {
+        g.vy[i] += h * fy[i] * inv_m[i];
+        g.wx[i] += h * tx[i] * inv_I[i];
+        g.wz[i] += h * tz[i] * inv_I[i];
+      }
+    }
+    if ((stats.steps & 255) == 0) check_state(stats.steps);
+  }
+}
+
+// ---- public interface ---------------------------------------------------------------------------------
+Engine::Engine(const EngineConfig& config, GrainState grains) : impl_(std::make_unique<Impl>()) {
+  auto& I = *impl_;
+  I.cfg = config;
+  I.g = std::move(grains);
+  I.g.dim = config.dim;
+  if (config.threads < 1 || config.threads > max_threads)
+    throw InputError(fmt::format("--threads {}: out of range, expected 1 <= threads <= {}", config.threads,
+                                 max_threads));
+  I.threads = config.threads;
+  const double le = std::log(config.grains.e);
+  I.beta_fac = -le / std::sqrt(pi * pi + le * le);
+  const double zeta = config.slope_deg * pi / 180.0;
+  I.gx = gravity_m_s2 * std::sin(zeta);   // g sin(zeta) along the slope
+  I.gz = -gravity_m_s2 * std::cos(zeta);  // -g cos(zeta) normal to the base
+  if (config.dim == Dimension::two_d)
+    for (std::size_t i = 0; i < I.g.size(); ++i) I.g.y[i] = I.g.vy[i] = I.g.wx[i] = I.g.wz[i] = 0.0;
+  I.derive();
+}
+
+Engine::~Engine() = default;
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+
+void Engine::step(long n) {
+  auto& I = *impl_;
+  const bool three = I.cfg.dim == Dimension::three_d;
+  const bool px = I.cfg.periodic_x;
+  const bool fr = I.cfg.grains.mu > 0;
+  const bool bud = I.budget_on;
+  // compile-time variants: dimension x periodic x x friction x budget
+#define GJ_RUN(D, PX, FR, BUD) \
+  if ((D == 3) == three && PX == px && FR == fr && BUD == bud) return I.run<D, PX, FR, BUD>(n)
+  GJ_RUN(2, true, true, false);
+  GJ_RUN(2, true, false, false);
+  GJ_RUN(2, false, true, false);
+  GJ_RUN(2, false, false, false);
+  GJ_RUN(3, true, true, false);
+  GJ_RUN(3, true, false, false);
+  GJ_RUN(3, false, true, false);
+  GJ_RUN(3, false, false, false);
+  GJ_RUN(2, true, true, true);
+  GJ_RUN(2, true, false, true);
+  GJ_RUN(2, false, true, true);
+  GJ_RUN(2, false, false, true);
+  GJ_RUN(3, true, true, true);
+  GJ_RUN(3, true, false, true);
+  GJ_RUN(3, false, true, true);
+  GJ_RUN(3, false, false, true);
+#undef GJ_RUN
+}
+
+const GrainState& Engine::grains() const { return impl_->g; }
+double Engine::time_s() const { return impl_->time; }
+const EngineStats& Engine::stats() const { return impl_->stats; }
+void Engine::reset_stats() { impl_->stats.max_overlap_over_d = 0; }
+
+void Engine::set_plates(std::vector<Plate> plates) {
+  auto& I = *impl_;
+  I.plates = std::move(plates);
+  const std::size_t n = I.g.size();
+  I.phx.assign(I.plates.size(), std::vector<double>(n, 0.0));
+  I.phy.assign(I.plates.size(), std::vector<double>(n, 0.0));
+  I.phz.assign(I.plates.size(), std::vector<double>(n, 0.0));
+  I.need_forces = true;
+}
+
+void Engine::set_plate_low(std::size_t index, double z_low_m) {
+  impl_->plates.at(index).z_low_m = z_low_m;
+  impl_->need_forces = true;
+}
+
+const std::vector<Plate>& Engine::plates() const { return impl_->plates; }
+
+void Engine::remove_grains(std::vector<std::size_t> indices) {
+  auto& I = *impl_;
+  if (indices.empty()) return;
+  std::sort(indices.begin(), indices.end());
+  indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+  std::vector<long> old_of(I.g.size());
+  if (!I.old_of.empty()) old_of = I.old_of;
+  else
+    for (std::size_t i = 0; i < old_of.size(); ++i) old_of[i] = static_cast<long>(i);
+  auto per_grain = [&](std::size_t i) {
+    // swap-remove index i in every per-grain array
+    I.g.swap_remove(i);
+    for (auto* v : {&I.fx, &I.fy, &I.fz, &I.tx, &I.ty, &I.tz, &I.dispx, &I.dispy, &I.dispz, &I.bhx, &I.bhy, &I.bhz,
+                    &I.imgx, &I.mass, &I.inv_m, &I.inv_I}) {
+      (*v)[i] = v->back();
+      v->pop_back();
+    }
+    for (auto* pv : {&I.phx, &I.phy, &I.phz})
+      for (auto& v : *pv) {
+        v[i] = v.back();
+        v.pop_back();
+      }
+    old_of[i] = old_of.back();
+    old_of.pop_back();
+  };
+  for (std::size_t k = indices.size(); k-- > 0;) per_grain(indices[k]);  // highest first keeps indices valid
+  I.old_of = std::move(old_of);
+  for (int t = 0; t < I.threads; ++t)
+    for (auto& b : I.buf[t]) b.resize(I.g.size());
+  I.need_rebuild = true;
+  I.need_forces = true;
+}
+
+void Engine::add_grain(std::int64_t id, double r, double x, double y, double z, double vx, double vy, double vz) {
+  auto& I = *impl_;
+  if (I.old_of.empty()) {
+    I.old_of.resize(I.g.size());
+    for (std::size_t i = 0; i < I.old_of.size(); ++i) I.old_of[i] = static_cast<long>(i);
+  }
+  I.g.push_back(id, r, x, y, z, vx, vy, vz);
+  I.old_of.push_back(-1);
+  const double m = I.cfg.grains.rho_p * 4.0 / 3.0 * pi * r * r * r;
+  I.mass.push_back(m), I.inv_m.push_back(1.0 / m), I.inv_I.push_back(1.0 / (0.4 * m * r * r));
+  for (auto* v : {&I.fx, &I.fy, &I.fz, &I.tx, &I.ty, &I.tz, &I.dispx, &I.dispy, &I.dispz, &I.bhx, &I.bhy, &I.bhz,
+                  &I.imgx})
+    v->push_back(0.0);
+  for (auto* pv : {&I.phx, &I.phy, &I.phz})
+    for (auto& v : *pv) v.push_back(0.0);
+  for (int t = 0; t < I.threads; ++t)
+    for (auto& b : I.buf[t]) b.resize(I.g.size());
+  I.need_rebuild = true;
+  I.need_forces = true;
+}
+
+void Engine::enable_budget(bool on) {
+  impl_->budget_on = on;
+  impl_->need_forces = true;
+}
+
+Budget Engine::budget() const {
+  const auto& I = *impl_;
+  Budget b = I.bud;
+  b.kinetic_j = b.rotational_j = b.potential_j = b.elastic_j = b.momentum_x = b.momentum_z = 0;
+  const std::size_t n = I.g.size();
+  const auto& g = I.g;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = I.mass[i];
+    b.kinetic_j += 0.5 * m * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
+    b.rotational_j += 0.5 / I.inv_I[i] * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
+    b.potential_j -= m * (I.gx * (g.x[i] + I.imgx[i] * I.cfg.length_x_m) + I.gz * g.z[i]);
+    b.momentum_x += m * g.vx[i];
+    b.momentum_z += m * g.vz[i];
+  }
+  // elastic energy of the normal and tangential springs at the current positions
+  const bool fixed_k = I.cfg.grains.kn_n_m > 0;
+  for (std::size_t i = 0; i + 1 < I.row_start.size(); ++i)
+    for (std::size_t k = I.row_start[i]; k < I.row_start[i + 1]; ++k) {
+      const std::size_t j = static_cast<std::size_t>(I.nbr[k]);
+      double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
+      if (I.cfg.periodic_x) dx -= I.cfg.length_x_m * std::round(dx / I.cfg.length_x_m);
+      if (I.cfg.dim == Dimension::three_d) dy -= I.cfg.width_y_m * std::round(dy / I.cfg.width_y_m);
+      const double dz = g.z[i] - g.z[j];
+      const double dist = std::sqrt(dx * dx + dy * dy + dz * dz), rs = g.r[i] + g.r[j];
+      if (dist >= rs) continue;
+      const double kn = fixed_k ? I.cfg.grains.kn_n_m : 2.0 * I.cfg.grains.E_pa * g.r[i] * g.r[j] / rs;
+      b.elastic_j += 0.5 * kn * (rs - dist) * (rs - dist);
+      if (!I.hx.empty()) {
+        const double h2 = I.hx[k] * I.hx[k] + (I.hy.empty() ? 0 : I.hy[k] * I.hy[k]) + I.hz[k] * I.hz[k];
+        b.elastic_j += 0.5 * I.cfg.grains.kt_over_kn * kn * h2;
+      }
+    }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (I.cfg.base && g.z[i] < g.r[i]) {
+      const double kw = fixed_k ? I.cfg.grains.kn_n_m : I.cfg.grains.E_pa * g.r[i];
+      const double dl = g.r[i] - g.z[i];
+      b.elastic_j += 0.5 * kw * dl * dl +
+                     0.5 * I.cfg.grains.kt_over_kn * kw *
+                         (I.bhx[i] * I.bhx[i] + I.bhy[i] * I.bhy[i] + I.bhz[i] * I.bhz[i]);
+    }
+  }
+  return b;
+}
+
+}  // namespace granjump::dem

@@ -1,0 +1,268 @@
+#include "granjump/dem/scene.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <functional>
+#include <limits>
+#include <map>
+#include <toml++/toml.h>
+#include <vector>
+
+#include "granjump/core/errors.h"
+
+namespace granjump::dem {
+
+namespace fs = std::filesystem;
+
+const char* to_string(SceneKind kind) {
+  return kind == SceneKind::periodic_chute ? "periodic_chute" : "standing_jump";
+}
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// One scene key: where it lives, how it is read and its valid range.
+struct Key {
+  std::string table, name;
+  std::function<void(const toml::node&, const std::string& where)> read;
+};
+
+std::string type_name(const toml::node& n) {
+  return std::string(toml::impl::node_type_friendly_names[static_cast<int>(n.type())]);
+}
+
+Key number(std::string table, std::string name, double* out, double lo, double hi, bool lo_open = false,
+           std::string unit = "") {
+  return {table, name, [=](const toml::node& n, const std::string& where) {
+            if (!n.is_number())
+              throw InputError(fmt::format("{}: key '{}.{}' must be a number{}, got a {}", where, table, name,
+                                           unit.empty() ? "" : " [" + unit + "]", type_name(n)));
+            const double v = *n.value<double>();
+            const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+            if (!ok)
+              throw InputError(fmt::format("{}: key '{}.{}' = {}{}: out of range, expected {} {} {}{}", where,
+                                           table, name, v, unit.empty() ? "" : " " + unit, lo_open ? ">" : ">=", lo,
+                                           hi < inf ? fmt::format("and <= {}", hi) : "",
+                                           unit.empty() ? "" : " " + unit));
+            *out = v;
+          }};
+}
+
+template <class Int>
+Key integer(std::string table, std::string name, Int* out, long long lo, long long hi) {
+  return {table, name, [=](const toml::node& n, const std::string& where) {
+            if (!n.is_integer())
+              throw InputError(fmt::format("{}: key '{}.{}' must be an integer, got a {}", where, table, name,
+                                           type_name(n)));
+            const long long v = *n.value<long long>();
+            if (v < lo || v > hi)
+              throw InputError(fmt::format("{}: key '{}.{}' = {}: out of range, expected {} <= value <= {}", where,
+                                           table, name, v, lo, hi));
+            *out = static_cast<Int>(v);
+          }};
+}
+
+Key string(std::string table, std::string name, std::function<void(const std::string&, const std::string&)> set) {
+  return {table, name, [=](const toml::node& n, const std::string& where) {
+            if (!n.is_string())
+              throw InputError(fmt::format("{}: key '{}.{}' must be a string, got a {}", where, table, name,
+                                           type_name(n)));
+            set(*n.value<std::string>(), where);
+          }};
+}
+
+std::vector<Key> scene_keys(Scene& s) {
+  std::vector<Key> k;
+  k.push_back(string("scene", "kind", [&s](const std::string& v, const std::string& where) {
+    if (v == "periodic_chute") s.kind = SceneKind::periodic_chute;
+    else if (v == "standing_jump") s.kind = SceneKind::standing_jump;
+    else
+      throw InputError(fmt::format("{}: key 'scene.kind' = '{}': expected 'periodic_chute' or 'standing_jump'",
+                                   where, v));
+  }));
+  k.push_back(string("scene", "dim", [&s](const std::string& v, const std::string& where) {
+    if (v == "2d") s.dim = Dimension::two_d;
+    else if (v == "3d") s.dim = Dimension::three_d;
+    else throw InputError(fmt::format("{}: key 'scene.dim' = '{}': expected '2d' or '3d'", where, v));
+  }));
+  k.push_back(number("scene", "slope_deg", &s.slope_deg, 0.0, 89.0, false, "deg"));
+  k.push_back(string("scene", "fidelity", [&s](const std::string& v, const std::string&) { s.fidelity = v; }));
+  k.push_back(number("chute", "length_m", &s.chute_length_m, 0.0, inf, true, "m"));
+  k.push_back(number("chute", "width_m", &s.width_m, 0.0, inf, true, "m"));
+  auto& g = s.grains;
+  k.push_back(number("grains", "d_m", &g.d_m, 0.0, 10.0, true, "m"));
+  k.push_back(number("grains", "size_spread", &g.size_spread, 0.0, 0.5));
+  k.push_back(number("grains", "rho_p", &g.rho_p, 0.0, inf, true, "kg/m^3"));
+  k.push_back(number("grains", "mu", &g.mu, 0.0, 10.0));
+  k.push_back(number("grains", "e", &g.e, 0.0, 1.0, true));
+  k.push_back(number("grains", "kn_n_m", &g.kn_n_m, 0.0, inf, true, "N/m"));
+  k.push_back(number("grains", "E_pa", &g.E_pa, 0.0, inf, true, "Pa"));
+  k.push_back(number("grains", "kt_over_kn", &g.kt_over_kn, 0.0, 10.0));
+  k.push_back(number("base", "mu_b", &s.mu_b, 0.0, 10.0));
+  k.push_back(number("walls", "mu_w", &s.mu_w, 0.0, 10.0));
+  auto& i = s.init;
+  k.push_back(integer("init", "lattice_columns", &i.columns, 1, 1000000));
+  k.push_back(integer("init", "lattice_rows", &i.rows, 1, 1000000));
+  k.push_back(integer("init", "lattice_columns_y", &i.columns_y, 1, 100000));
+  k.push_back(number("init", "lattice_spacing_m", &i.spacing_m, 0.0, inf, true, "m"));
+  k.push_back(number("init", "lowest_row_z_m", &i.lowest_row_z_m, 0.0, inf, true, "m"));
+  k.push_back(number("init", "jitter_m", &i.jitter_m, 0.0, inf, false, "m"));
+  k.push_back(number("init", "velocity_sd_m_s", &i.velocity_sd_m_s, 0.0, inf, false, "m/s"));
+  k.push_back(integer("init", "seed", &i.seed, 0, std::numeric_limits<long long>::max()));
+  auto& r = s.run;
+  k.push_back(number("run", "dt_s", &r.dt_s, 0.0, 1.0, true, "s"));
+  k.push_back(integer("run", "settle_steps", &r.settle_steps, 0, 1000000000));
+  k.push_back(integer("run", "steps", &r.steps, 0, 1000000000));
+  k.push_back(integer("run", "threads", &r.threads, 1, 256));
+  k.push_back(number("run", "skin_over_d", &r.skin_over_d, 0.0, 5.0, true));
+  k.push_back(number("run", "max_dt_over_contact_time", &r.max_dt_over_contact_time, 0.0, 1.0, true));
+  auto& res = s.reservoir;
+  k.push_back(number("reservoir", "width_m", &res.width_m, 0.0, inf, true, "m"));
+  k.push_back(number("reservoir", "gate_opening_m", &res.gate_opening_m, 0.0, inf, true, "m"));
+  k.push_back(number("reservoir", "fill_height_m", &res.fill_height_m, 0.0, inf, true, "m"));
+  auto& o = s.outlet;
+  k.push_back(number("outlet", "open_at_fraction", &o.open_at_fraction, 0.0, 1.0, true));
+  k.push_back(number("outlet", "initial_opening_m", &o.initial_opening_m, 0.0, inf, true, "m"));
+  k.push_back(number("outlet", "max_opening_m", &o.max_opening_m, 0.0, inf, true, "m"));
+  k.push_back(number("outlet", "gain_position_per_s", &o.gain_position_per_s, 0.0, inf, false, "1/s"));
+  k.push_back(number("outlet", "gain_velocity", &o.gain_velocity, 0.0, inf, false));
+  k.push_back(number("outlet", "controller_interval_s", &o.controller_interval_s, 0.0, inf, true, "s"));
+  auto& st = s.steady;
+  k.push_back(integer("steady", "flux_every_steps", &st.flux_every_steps, 1, 1000000));
+  k.push_back(integer("steady", "flux_window", &st.flux_window, 1, 1000000));
+  k.push_back(number("steady", "flux_tolerance", &st.flux_tolerance, 0.0, 10.0, true));
+  k.push_back(number("steady", "drift_max_over_d", &st.drift_max_over_d, 0.0, inf, true));
+  k.push_back(number("steady", "drift_window_s", &st.drift_window_s, 0.0, inf, true, "s"));
+  k.push_back(number("steady", "long_window_s", &st.long_window_s, 0.0, inf, true, "s"));
+  k.push_back(number("steady", "long_tolerance", &st.long_tolerance, 0.0, 10.0, true));
+  k.push_back(number("steady", "max_time_s", &st.max_time_s, 0.0, inf, true, "s"));
+  k.push_back(number("steady", "bore_timeout_s", &st.bore_timeout_s, 0.0, inf, true, "s"));
+  auto& out = s.output;
+  k.push_back(string("output", "snapshot_dir", [&out](const std::string& v, const std::string&) { out.snapshot_dir = v; }));
+  k.push_back(integer("output", "snapshots", &out.snapshots, 0, 100000));
+  k.push_back(number("output", "snapshot_interval_s", &out.snapshot_interval_s, 0.0, inf, true, "s"));
+  k.push_back(string("output", "flux_csv", [&out](const std::string& v, const std::string&) { out.flux_csv = v; }));
+  return k;
+}
+
+}  // namespace
+
+Scene load_scene(const fs::path& file) { return load_scene(file, ""); }
+
+Scene load_scene(const fs::path& file, const std::string& fidelity_override) {
+  if (!fs::exists(file)) throw InputError(fmt::format("--scene: no such file '{}'", file.string()));
+  toml::table t;
+  try {
+    t = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file.string(), e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  Scene s;
+  s.source = file;
+  const std::string where = file.string();
+  bool has_kn = false, has_E = false;
+  std::vector<Key> keys = scene_keys(s);
+  std::map<std::string, std::vector<const Key*>> by_table;
+  for (const auto& k : keys) by_table[k.table].push_back(&k);
+  // Read [scene] kind and dim first, so later defaults (E, dt) can depend on them.
+  for (const auto& [tname, tnode] : t) {
+    const std::string table(tname.str());
+    auto it = by_table.find(table);
+    if (it == by_table.end()) {
+      std::string known;
+      for (const auto& [name, list] : by_table) known += (known.empty() ? "" : ", ") + name;
+      throw InputError(fmt::format("{}: unknown table or key '{}'; known tables: {}", where, table, known));
+    }
+    if (!tnode.is_table())
+      throw InputError(fmt::format("{}: '{}' must be a table ([{}])", where, table, table));
+    for (const auto& [kname, knode] : *tnode.as_table()) {
+      const std::string key(kname.str());
+      const Key* found = nullptr;
+      for (const Key* k : it->second)
+        if (k->name == key) found = k;
+      if (!found) {
+        std::string known;
+        for (const Key* k : it->second) known += (known.empty() ? "" : ", ") + k->name;
+        throw InputError(fmt::format("{}: unknown key '{}.{}'; known keys of [{}]: {}", where, table, key, table,
+                                     known));
+      }
+      found->read(knode, where);
+      if (table == "grains" && key == "kn_n_m") has_kn = true;
+      if (table == "grains" && key == "E_pa") has_E = true;
+    }
+  }
+  if (has_kn && has_E)
+    throw InputError(fmt::format("{}: give either 'grains.kn_n_m' or 'grains.E_pa', not both", where));
+  // Paper defaults that depend on the dimension (sec. 2.1): E = 1e6 Pa / dt = 3e-4 s in 2-D, 1e7 Pa /
+  // 3e-5 s in 3-D, when the file does not set them.
+  if (!has_kn && !has_E && s.dim == Dimension::three_d) s.grains.E_pa = 1.0e7;
+  if (!has_kn) s.grains.kn_n_m = 0.0;
+  if (!t["run"]["dt_s"] && s.dim == Dimension::three_d) s.run.dt_s = 3e-5;
+  if (!t["chute"]["width_m"]) s.width_m = 10.0 * s.grains.d_m;
+  if (!t["walls"]["mu_w"]) s.mu_w = s.mu_b;
+  if (s.kind == SceneKind::standing_jump) {
+    if (s.reservoir.width_m >= s.chute_length_m)
+      throw InputError(fmt::format("{}: key 'reservoir.width_m' = {} m must be < 'chute.length_m' = {} m", where,
+                                   s.reservoir.width_m, s.chute_length_m));
+    if (s.reservoir.fill_height_m < s.reservoir.gate_opening_m)
+      throw InputError(fmt::format("{}: key 'reservoir.fill_height_m' = {} m must be >= the gate opening H = {} m",
+                                   where, s.reservoir.fill_height_m, s.reservoir.gate_opening_m));
+  }
+  if (s.output.snapshots > 0 && s.output.snapshot_dir.empty()) s.output.snapshots = 0;
+  apply_fidelity(s, fidelity_override.empty() ? s.fidelity : fidelity_override);
+  return s;
+}
+
+void apply_fidelity(Scene& s, const std::string& level) {
+  s.fidelity = level;
+  if (level == "paper") return;
+  if (level == "medium") {
+    // Averaging: the paper's 10 snapshots, shorter strict windows.
+    s.steady.drift_window_s = std::min(s.steady.drift_window_s, 2.0);
+    s.steady.long_window_s = std::min(s.steady.long_window_s, 2.0);
+    return;
+  }
+  if (level == "quick") {
+    // CI: contacts 4x softer with a 2x time step (same dt / contact-time ratio), shorter chute (2/3),
+    // shorter strict windows, a 2-D periodic width of 5 d in 3-D, shorter periodic runs.
+    if (s.grains.kn_n_m > 0) s.grains.kn_n_m /= 4.0;
+    else s.grains.E_pa /= 4.0;
+    s.run.dt_s *= 2.0;
+    if (s.kind == SceneKind::periodic_chute) {
+      s.run.settle_steps = std::min(s.run.settle_steps, 500L);
+      s.run.steps = std::min(s.run.steps, 2000L);
+    } else {
+      s.chute_length_m = s.reservoir.width_m + (s.chute_length_m - s.reservoir.width_m) * 2.0 / 3.0;
+      s.steady.drift_window_s = std::min(s.steady.drift_window_s, 1.5);
+      s.steady.long_window_s = std::min(s.steady.long_window_s, 1.5);
+    }
+    if (s.dim == Dimension::three_d) s.width_m = std::min(s.width_m, 5.0 * s.grains.d_m);
+    return;
+  }
+  throw InputError(fmt::format("{}: key 'scene.fidelity' = '{}': expected 'paper', 'medium' or 'quick'",
+                               s.source.string(), level));
+}
+
+double pair_normal_stiffness(const GrainParameters& g, double r1, double r2) {
+  if (g.kn_n_m > 0) return g.kn_n_m;
+  return 2.0 * g.E_pa * r1 * r2 / (r1 + r2);  // series combination: E d/2 for equal grains (sec. 2.1)
+}
+
+double normal_damping(double k_n, double m_eff, double e) {
+  const double le = std::log(e);
+  return 2.0 * std::sqrt(m_eff * k_n) * (-le) / std::sqrt(pi * pi + le * le);  // linear spring-dashpot, exact e
+}
+
+double binary_contact_time_s(const Scene& s) {
+  const double r_min = 0.5 * s.grains.d_m * (1.0 - s.grains.size_spread);
+  const double m = s.grains.rho_p * 4.0 / 3.0 * pi * r_min * r_min * r_min;
+  const double m_eff = 0.5 * m;
+  const double k = pair_normal_stiffness(s.grains, r_min, r_min);
+  const double c = normal_damping(k, m_eff, s.grains.e);
+  const double w0sq = k / m_eff, gam = c / (2.0 * m_eff);
+  return pi / std::sqrt(w0sq - gam * gam);
+}
+
+}  // namespace granjump::dem
