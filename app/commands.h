@@ -6,5 +6,10 @@
 namespace granjump::cli {
 
 void register_size(CLI::App& app);
+void register_export(CLI::App& app);
+void register_sweep(CLI::App& app);
+void register_calibrate(CLI::App& app);
+void register_measure(CLI::App& app);
+void register_simulate(CLI::App& app);
 
 }  // namespace granjump::cli

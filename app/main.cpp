@@ -16,6 +16,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("granjump ") + GRANJUMP_VERSION_STRING);
   granjump::cli::register_size(app);
+  granjump::cli::register_export(app);
+  granjump::cli::register_sweep(app);
+  granjump::cli::register_calibrate(app);
+  granjump::cli::register_measure(app);
+  granjump::cli::register_simulate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

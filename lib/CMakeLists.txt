@@ -18,3 +18,8 @@ set_target_properties(granjump PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(src/core)
 add_subdirectory(src/design)
+add_subdirectory(src/uncertainty)
+add_subdirectory(src/measure)
+add_subdirectory(src/dem)
+add_subdirectory(src/export)
+add_subdirectory(src/validation)
