@@ -34,11 +34,17 @@ inline Evaluation evaluate(const std::array<double, 4>& a, double H) {
   return {p, dp, mag};
 }
 
+// The residual the solver promises, |P(H)| / sum |a_i H^i|; a "root" above it is not accepted.
+constexpr double residual_bound = 1e-12;
+
 // Newton on P from the closed-form root; a step is kept only if it lowers |P| (double roots
-// converge slowly and must not be made worse). Returns the final evaluation.
+// converge slowly and must not be made worse). Returns the final evaluation. Usually 1-2 steps; when
+// the coefficients span many decades (lambda ~ -1e9, R ~ 1e3: tests/stress) the closed form can be
+// off by O(1), so the iteration goes on (up to 60 steps) while the residual is above the bound.
 inline Evaluation polish(const std::array<double, 4>& a, double& H) {
   Evaluation e = evaluate(a, H);
-  for (int it = 0; it < 4 && e.value != 0 && e.derivative != 0; ++it) {
+  for (int it = 0; it < 60 && e.value != 0 && e.derivative != 0; ++it) {
+    if (it >= 4 && std::fabs(e.value) <= residual_bound * e.magnitude) break;
     const double next = H - e.value / e.derivative;
     if (!std::isfinite(next)) break;
     const Evaluation en = evaluate(a, next);
@@ -63,6 +69,7 @@ BalanceSolution solve_augmented_belanger(const BalanceInput& in) noexcept {
   for (int i = sol.real_root_count - 1; i >= 0; --i) {  // largest first; polish lazily
     double& H = sol.real_roots[i];
     const Evaluation e = polish(a, H);
+    if (!(std::fabs(e.value) <= residual_bound * e.magnitude)) continue;  // not a root of P: lost by the closed form
     if (!(H > 1.0)) continue;
     any_above_one = true;
     const double fr2_down = in.froude_sq / (R2 * H * H * H);

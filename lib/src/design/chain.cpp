@@ -19,15 +19,19 @@ const char* to_string(DamCriterion c) {
 ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out) noexcept {
   const double cos_z = std::cos(in.slope_rad);
   const double g_cos = gravity_m_s2 * cos_z;
-  const double wave_speed = std::sqrt(g_cos * in.h_m * in.phi);           // sqrt(g h phi cos zeta)
+  // Wave speeds as products of square roots: g h phi underflows for denormal h and overflows for
+  // h ~ 1e307 m, while sqrt(g cos) sqrt(h) sqrt(phi) does neither (tests/stress).
+  const double sqrt_g_cos = std::sqrt(g_cos);
+  const double sqrt_g_cos_h = sqrt_g_cos * std::sqrt(in.h_m);             // sqrt(g h cos zeta)
+  const double wave_speed = sqrt_g_cos_h * std::sqrt(in.phi);              // sqrt(g h phi cos zeta)
   out.froude = in.u_m_s / wave_speed;                                      // (2.2)
   out.froude_minus_one = out.froude < 1.5 ? froude_mass_holdup_minus_one(in.u_m_s, in.h_m, in.phi, in.slope_rad)
                                           : (in.u_m_s - wave_speed) / wave_speed;  // exact enough away from 1
-  out.froude_classic = in.u_m_s / std::sqrt(g_cos * in.h_m);               // (2.1)
+  out.froude_classic = in.u_m_s / sqrt_g_cos_h;                           // (2.1)
   const double d_over_h = in.d_m / in.h_m;
   const ScalingTerms law = scaling_terms(c.beta, c.gamma, in.phi * d_over_h, out.froude, out.froude_minus_one);
   out.slip_velocity_m_s = law.slip_over_u * in.u_m_s;                      // (4.2)
-  out.froude_basal = out.slip_velocity_m_s / std::sqrt(g_cos * in.d_m);    // (2.3)
+  out.froude_basal = out.slip_velocity_m_s / (sqrt_g_cos * std::sqrt(in.d_m));  // (2.3)
   if (!(out.froude_minus_one > 0)) return out.status = ChainStatus::subcritical;
 
   out.length_over_h = law.length_over_h;                                   // (4.4)
@@ -45,7 +49,8 @@ ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, Cha
   out.height_ratio = out.balance.height_ratio;
   out.downstream_height_m = out.height_ratio * in.h_m;
   out.downstream_velocity_m_s = in.u_m_s / (out.density_ratio * out.height_ratio);  // mass balance
-  out.downstream_froude_classic = out.downstream_velocity_m_s / std::sqrt(gravity_m_s2 * out.downstream_height_m * cos_z);
+  out.downstream_froude_classic = out.downstream_velocity_m_s /
+                                  (sqrt_g_cos * std::sqrt(out.downstream_height_m));
   out.downstream_froude = out.downstream_froude_classic / std::sqrt(in.phi_down);
 
   const double allowances = in.snow_depth_m + in.freeboard_m;
