@@ -16,6 +16,8 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(cli)
 add_subdirectory(install)
+add_subdirectory(stress)    # issue 8: edge-of-physics stress, interrupted writes, bad input
+add_subdirectory(property)  # issue 8: monotonicity and scale invariance
 if(GRANJUMP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
