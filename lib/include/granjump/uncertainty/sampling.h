@@ -1,0 +1,110 @@
+// Sampling engine of `granjump sweep`: plain Monte Carlo, Latin hypercube and randomised
+// quasi-Monte Carlo points in (0,1)^d, optional Iman-Conover rank correlation, the inverse-CDF
+// transform to physical inputs, and the evaluation of a model on every sample, threaded with OpenMP.
+//
+// Determinism: the samples are cut into groups fixed by (method, N, replicates) alone, never by the
+// thread count. Each group draws from its own gsl_rng (MT19937) seeded from (seed, stream, group)
+// and writes its own slice of the result, so a run is bit-identical for a seed whatever --threads.
+//   mc:  groups of mc_group_size consecutive samples (the Iman-Conover unit when correlated).
+//   lhs: R replicates, each a Latin hypercube of ~N/R points (gsl_ran_shuffle per column).
+//   qmc: R replicates of the first ~N/R points of GSL's Sobol (digital shift, random per replicate)
+//        or Halton (Cranley-Patterson random shift) sequence.
+// This file knows nothing of dams: a SweepModel maps input vectors to outputs.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "granjump/uncertainty/distribution.h"
+
+namespace granjump {
+
+enum class SamplingMethod { mc, lhs, qmc };
+enum class QmcSequence { sobol, halton };
+const char* to_string(SamplingMethod m);
+const char* to_string(QmcSequence s);
+// "mc", "lhs", "qmc"; throws InputError naming `what` otherwise.
+SamplingMethod parse_sampling_method(const std::string& name, const std::string& what);
+QmcSequence parse_qmc_sequence(const std::string& name, const std::string& what);
+
+inline constexpr std::size_t mc_group_size = 8192;
+
+struct SamplingOptions {
+  SamplingMethod method = SamplingMethod::mc;
+  QmcSequence sequence = QmcSequence::sobol;
+  std::size_t samples = 100000;
+  std::uint64_t seed = 1;
+  int replicates = 16;  // lhs and qmc: independent randomisations (their spread gives the intervals)
+  int threads = 0;      // 0: all cores (OpenMP default)
+  // Throws InputError on N < 2 replicates' worth of samples, replicates < 2, etc.
+  void validate() const;
+};
+
+// Unit points of one sampling plan, group by group.
+class UnitSampler {
+ public:
+  UnitSampler(std::size_t dims, const SamplingOptions& options);
+  std::size_t dims() const { return dims_; }
+  std::size_t group_count() const { return offsets_.size() - 1; }
+  std::size_t group_offset(std::size_t g) const { return offsets_[g]; }
+  std::size_t group_size(std::size_t g) const { return offsets_[g + 1] - offsets_[g]; }
+  const std::vector<std::size_t>& offsets() const { return offsets_; }
+  // Fills u[j * n + i] (column j, row i; n = group_size(g)) with the group's points in (0, 1).
+  void fill(std::size_t g, double* u) const;
+
+ private:
+  std::size_t dims_;
+  SamplingOptions options_;
+  std::vector<std::size_t> offsets_;
+  std::vector<double> qmc_base_;  // qmc: first max-group-size points of the sequence, row-major
+};
+
+// Seed of group `group` in stream `stream` (a distinct MT19937 seed for every group of a stream).
+unsigned long group_seed(std::uint64_t seed, std::uint32_t stream, std::size_t group);
+
+// Spearman rank correlation -> Pearson correlation of normal scores, 2 sin(pi rho / 6).
+double normal_score_correlation(double rank_correlation);
+
+// Iman & Conover (1982): rearranges, column by column, the n values of the columns listed in `cols`
+// of u (column-major, n rows) so that their van der Waerden scores have the Pearson correlation
+// `score_correlation` (m x m, m = cols.size()); each column keeps its values (its marginal, and a Latin
+// hypercube's strata). Eigen's LLT gives the Cholesky factors. Throws InputError if not positive definite.
+void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols,
+                  const Eigen::MatrixXd& score_correlation, std::uint64_t seed, std::size_t group);
+
+// A model evaluated on blocks of samples: inputs[j][i] is input j of sample i (physical units),
+// outputs[k][i] receives output k; status[i] = 0 for a valid sample, else a model-defined cause code.
+class SweepModel {
+ public:
+  virtual ~SweepModel() = default;
+  virtual std::size_t output_count() const = 0;
+  virtual void evaluate(std::size_t n, const double* const* inputs, double* const* outputs,
+                        std::uint8_t* status) const = 0;
+};
+
+struct SampleTable {
+  std::size_t size = 0;
+  std::vector<std::vector<double>> inputs;      // [j][i], filled only when asked (keep_inputs)
+  std::vector<std::vector<double>> outputs;     // [k][i]
+  std::vector<std::uint8_t> status;             // [i], 0 = valid
+  std::vector<std::size_t> replicate_offsets;   // lhs/qmc: R + 1 offsets of the replicates; mc: {0, N}
+};
+
+using ProgressFn = std::function<void(double fraction_done)>;
+
+// Draws options.samples samples of the marginals (rank-correlated by Iman-Conover within each group
+// when `rank_correlation` is not the identity; pass an empty matrix for independent inputs),
+// evaluates the model on them and returns the table.
+SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const Eigen::MatrixXd& rank_correlation,
+                              const SweepModel& model, const SamplingOptions& options, bool keep_inputs,
+                              const ProgressFn& progress = {});
+
+// Number of OpenMP threads a run with these options uses.
+int sweep_thread_count(const SamplingOptions& options);
+
+}  // namespace granjump

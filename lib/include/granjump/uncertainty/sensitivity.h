@@ -1,0 +1,36 @@
+// Variance-based (Sobol) sensitivity indices of one model output to each independent input, from the
+// Saltelli design: matrices A, B (N rows) and A_B^(i) (A with column i from B), N (d + 2) runs.
+//   first order  S_i  = mean(f(B) (f(A_B^i) - f(A))) / V       (Saltelli et al. 2010, table 2 (b))
+//   total        ST_i = mean((f(A) - f(A_B^i))^2) / (2 V)      (Jansen 1999; Saltelli 2010, table 2 (f))
+// V is the variance of f over A and B. Intervals: bootstrap over rows (percentile). Rows where any of
+// the d + 2 runs is invalid (status != 0) are dropped and counted. Inputs are taken as independent.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "granjump/uncertainty/distribution.h"
+#include "granjump/uncertainty/sampling.h"
+#include "granjump/uncertainty/statistics.h"
+
+namespace granjump {
+
+struct SobolIndex {
+  double first = 0, total = 0;
+  Interval first_interval, total_interval;
+};
+
+struct SensitivityResult {
+  std::size_t base_rows = 0, rows_used = 0, evaluations = 0;
+  double variance = 0;
+  int bootstrap = 0;
+  std::vector<SobolIndex> indices;  // one per marginal
+};
+
+// `options.samples` is the number of base rows N. The unit points are the options' method in 2d
+// dimensions (A = first d, B = last d).
+SensitivityResult sobol_indices(const std::vector<Distribution>& marginals, const SweepModel& model,
+                                std::size_t output, const SamplingOptions& options, int bootstrap, double confidence);
+
+}  // namespace granjump

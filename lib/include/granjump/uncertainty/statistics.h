@@ -1,0 +1,40 @@
+// Estimators of a sweep's outputs with their intervals.
+//  - Quantiles: the inverse empirical CDF, X_(ceil(n p)) (1-based order statistic), found by
+//    selection (std::nth_element on nested ranges), never a full sort.
+//  - Monte Carlo intervals: distribution-free order-statistic (binomial) intervals for quantiles,
+//    Clopper-Pearson for probabilities, Student t on the sample sd for means.
+//  - Replicated (lhs, qmc) intervals: Student t with R - 1 degrees of freedom on the spread of the R
+//    replicate estimates around the pooled estimate's standard error sd_R / sqrt(R).
+#pragma once
+
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+namespace granjump {
+
+struct Interval {
+  double lo = 0, hi = 0;
+};
+
+// The order statistics of `values` at the 0-based ranks `ranks` (any order, duplicates allowed);
+// `values` is reordered. Returns one value per rank, in the order of `ranks`.
+std::vector<double> select_order_statistics(std::vector<double>& values, const std::vector<std::size_t>& ranks);
+
+// 0-based rank of the p-quantile estimate X_(ceil(n p)) among n values.
+std::size_t quantile_rank(std::size_t n, double p);
+
+// 0-based ranks (l, u) with P(X_(l) <= q_p <= X_(u)) >= confidence, from the binomial law of the count
+// of samples below q_p (exact, via gsl_cdf_binomial_P). Clamped to [0, n - 1].
+std::pair<std::size_t, std::size_t> order_statistic_interval(std::size_t n, double p, double confidence);
+
+// Clopper-Pearson interval of a binomial proportion k/n.
+Interval clopper_pearson(std::size_t k, std::size_t n, double confidence);
+
+// Student-t interval of the mean of `estimates` (R replicate estimates); centred on `centre`.
+Interval replicate_interval(const std::vector<double>& estimates, double centre, double confidence);
+
+// Mean and (n - 1) standard deviation.
+std::pair<double, double> mean_and_sd(const double* x, std::size_t n);
+
+}  // namespace granjump

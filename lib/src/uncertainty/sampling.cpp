@@ -1,0 +1,299 @@
+#include "granjump/uncertainty/sampling.h"
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_qrng.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <omp.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fmt/format.h>
+#include <memory>
+#include <numeric>
+
+#include "granjump/core/constants.h"
+#include "granjump/core/errors.h"
+
+namespace granjump {
+
+const char* to_string(SamplingMethod m) {
+  switch (m) {
+    case SamplingMethod::mc: return "mc";
+    case SamplingMethod::lhs: return "lhs";
+    case SamplingMethod::qmc: return "qmc";
+  }
+  return "?";
+}
+
+const char* to_string(QmcSequence s) { return s == QmcSequence::sobol ? "sobol" : "halton"; }
+
+SamplingMethod parse_sampling_method(const std::string& name, const std::string& what) {
+  if (name == "mc") return SamplingMethod::mc;
+  if (name == "lhs") return SamplingMethod::lhs;
+  if (name == "qmc") return SamplingMethod::qmc;
+  throw InputError(fmt::format("{} = '{}': expected mc, lhs or qmc", what, name));
+}
+
+QmcSequence parse_qmc_sequence(const std::string& name, const std::string& what) {
+  if (name == "sobol") return QmcSequence::sobol;
+  if (name == "halton") return QmcSequence::halton;
+  throw InputError(fmt::format("{} = '{}': expected sobol or halton", what, name));
+}
+
+void SamplingOptions::validate() const {
+  if (samples < 2) throw InputError(fmt::format("--samples = {}: expected at least 2 samples", samples));
+  if (method != SamplingMethod::mc) {
+    if (replicates < 2)
+      throw InputError(fmt::format("--replicates = {}: expected at least 2 (their spread gives the intervals)",
+                                   replicates));
+    if (samples < 2 * static_cast<std::size_t>(replicates))
+      throw InputError(fmt::format("--samples = {}: {} needs at least 2 samples per replicate ({} replicates)",
+                                   samples, to_string(method), replicates));
+  }
+  if (threads < 0) throw InputError(fmt::format("--threads = {}: expected >= 1 (or 0 for all cores)", threads));
+}
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+enum Stream : std::uint32_t { stream_mc = 1, stream_lhs = 2, stream_qmc_shift = 3, stream_iman_conover = 4 };
+
+struct RngDeleter {
+  void operator()(gsl_rng* r) const { gsl_rng_free(r); }
+};
+using Rng = std::unique_ptr<gsl_rng, RngDeleter>;
+
+Rng make_rng(unsigned long seed) {
+  Rng r(gsl_rng_alloc(gsl_rng_mt19937));
+  if (!r) throw NumericalError("gsl_rng_alloc failed");
+  gsl_rng_set(r.get(), seed);
+  return r;
+}
+
+}  // namespace
+
+// MT19937 takes 32-bit seeds: a hashed per-stream base plus group times an odd constant, so the
+// groups of one stream never share a seed (multiplication by an odd number is a bijection mod 2^32).
+unsigned long group_seed(std::uint64_t seed, std::uint32_t stream, std::size_t group) {
+  const std::uint64_t base = splitmix64(splitmix64(seed) ^ (static_cast<std::uint64_t>(stream) << 32));
+  return static_cast<std::uint32_t>(base + static_cast<std::uint64_t>(group) * 0x9E3779B1ull);
+}
+
+double normal_score_correlation(double rank_correlation) { return 2.0 * std::sin(pi * rank_correlation / 6.0); }
+
+UnitSampler::UnitSampler(std::size_t dims, const SamplingOptions& options) : dims_(dims), options_(options) {
+  options.validate();
+  const std::size_t n = options.samples;
+  offsets_.push_back(0);
+  if (options.method == SamplingMethod::mc) {
+    for (std::size_t o = mc_group_size; o < n; o += mc_group_size) offsets_.push_back(o);
+    offsets_.push_back(n);
+  } else {
+    const std::size_t r = static_cast<std::size_t>(options.replicates);
+    for (std::size_t g = 0; g < r; ++g) offsets_.push_back(offsets_.back() + n / r + (g < n % r ? 1 : 0));
+  }
+  if (options.method == SamplingMethod::qmc && dims > 0) {
+    const gsl_qrng_type* type = options.sequence == QmcSequence::sobol ? gsl_qrng_sobol : gsl_qrng_halton;
+    if (dims > type->max_dimension)
+      throw InputError(fmt::format("--method qmc: {} uncertain dimensions exceed the {} sequence's maximum of {}", dims,
+                                   to_string(options.sequence), type->max_dimension));
+    std::size_t max_group = 0;
+    for (std::size_t g = 0; g + 1 < offsets_.size(); ++g) max_group = std::max(max_group, group_size(g));
+    gsl_qrng* q = gsl_qrng_alloc(type, static_cast<unsigned>(dims));
+    if (!q) throw NumericalError("gsl_qrng_alloc failed");
+    qmc_base_.resize(max_group * dims);
+    for (std::size_t i = 0; i < max_group; ++i) gsl_qrng_get(q, &qmc_base_[i * dims]);
+    gsl_qrng_free(q);
+  }
+}
+
+void UnitSampler::fill(std::size_t g, double* u) const {
+  const std::size_t n = group_size(g), d = dims_;
+  if (d == 0) return;
+  switch (options_.method) {
+    case SamplingMethod::mc: {
+      Rng rng = make_rng(group_seed(options_.seed, stream_mc, g));
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < d; ++j) u[j * n + i] = gsl_rng_uniform_pos(rng.get());
+      return;
+    }
+    case SamplingMethod::lhs: {
+      // One stratum of width 1/n per sample and column, strata permuted independently per column.
+      Rng rng = make_rng(group_seed(options_.seed, stream_lhs, g));
+      std::vector<std::size_t> perm(n);
+      const double inv_n = 1.0 / static_cast<double>(n);
+      for (std::size_t j = 0; j < d; ++j) {
+        std::iota(perm.begin(), perm.end(), std::size_t{0});
+        gsl_ran_shuffle(rng.get(), perm.data(), n, sizeof(std::size_t));
+        for (std::size_t i = 0; i < n; ++i)
+          u[j * n + i] = (static_cast<double>(perm[i]) + gsl_rng_uniform_pos(rng.get())) * inv_n;
+      }
+      return;
+    }
+    case SamplingMethod::qmc: {
+      Rng rng = make_rng(group_seed(options_.seed, stream_qmc_shift, g));
+      if (options_.sequence == QmcSequence::sobol) {
+        // GSL's Sobol points are k / 2^30: digital shift = XOR of the 30 bits with a random word per
+        // column, read at the cell midpoint (never 0 or 1).
+        constexpr double scale = 1073741824.0;  // 2^30
+        for (std::size_t j = 0; j < d; ++j) {
+          const std::uint32_t shift = static_cast<std::uint32_t>(gsl_rng_get(rng.get())) & 0x3FFFFFFFu;
+          for (std::size_t i = 0; i < n; ++i) {
+            const auto k = static_cast<std::uint32_t>(qmc_base_[i * d + j] * scale);
+            u[j * n + i] = (static_cast<double>(k ^ shift) + 0.5) / scale;
+          }
+        }
+      } else {
+        // Cranley-Patterson rotation: x + s mod 1, one uniform s per column.
+        for (std::size_t j = 0; j < d; ++j) {
+          const double shift = gsl_rng_uniform(rng.get());
+          for (std::size_t i = 0; i < n; ++i) {
+            double v = qmc_base_[i * d + j] + shift;
+            u[j * n + i] = v >= 1.0 ? v - 1.0 : v;
+          }
+        }
+      }
+      return;
+    }
+  }
+}
+
+void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols,
+                  const Eigen::MatrixXd& score_correlation, std::uint64_t seed, std::size_t group) {
+  const std::size_t m = cols.size();
+  if (m < 2) return;
+  if (n < m + 2)
+    throw InputError(fmt::format("rank correlation of {} inputs needs groups of at least {} samples, got {}", m, m + 2, n));
+  Rng rng = make_rng(group_seed(seed, stream_iman_conover, group));
+  // van der Waerden scores Phi^-1(i/(n+1)), randomly permuted per column.
+  std::vector<double> scores(n);
+  for (std::size_t i = 0; i < n; ++i) scores[i] = gsl_cdf_ugaussian_Pinv((i + 1.0) / (n + 1.0));
+  Eigen::MatrixXd S(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
+  std::vector<double> col(n);
+  for (std::size_t c = 0; c < m; ++c) {
+    col = scores;
+    gsl_ran_shuffle(rng.get(), col.data(), n, sizeof(double));
+    for (std::size_t i = 0; i < n; ++i) S(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = col[i];
+  }
+  // Sample correlation E of the scores, E = P P^T; target C = Q Q^T; T = S (Q P^-1)^T has correlation C.
+  const Eigen::RowVectorXd mean = S.colwise().mean();
+  const Eigen::MatrixXd centred = S.rowwise() - mean;
+  Eigen::MatrixXd E = centred.transpose() * centred;
+  const Eigen::VectorXd inv_sd = E.diagonal().cwiseSqrt().cwiseInverse();
+  E = inv_sd.asDiagonal() * E * inv_sd.asDiagonal();
+  const Eigen::LLT<Eigen::MatrixXd> p_llt(E), q_llt(score_correlation);
+  if (p_llt.info() != Eigen::Success || q_llt.info() != Eigen::Success)
+    throw InputError("rank correlation matrix is not positive definite");
+  const Eigen::MatrixXd P = p_llt.matrixL(), Q = q_llt.matrixL();
+  const Eigen::MatrixXd M = P.triangularView<Eigen::Lower>().solve<Eigen::OnTheRight>(Q);  // Q P^-1
+  const Eigen::MatrixXd T = S * M.transpose();
+  // Rearrange each column's values into the rank order of T's column.
+  std::vector<std::size_t> order(n);
+  for (std::size_t c = 0; c < m; ++c) {
+    double* uc = u + cols[c] * n;
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    const auto cc = static_cast<Eigen::Index>(c);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return T(static_cast<Eigen::Index>(a), cc) < T(static_cast<Eigen::Index>(b), cc);
+    });
+    col.assign(uc, uc + n);
+    std::sort(col.begin(), col.end());
+    for (std::size_t k = 0; k < n; ++k) uc[order[k]] = col[k];
+  }
+}
+
+int sweep_thread_count(const SamplingOptions& options) {
+  return options.threads > 0 ? options.threads : omp_get_max_threads();
+}
+
+SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const Eigen::MatrixXd& rank_correlation,
+                              const SweepModel& model, const SamplingOptions& options, bool keep_inputs,
+                              const ProgressFn& progress) {
+  const std::size_t d = marginals.size(), n_total = options.samples, k_out = model.output_count();
+  const UnitSampler sampler(d, options);
+
+  // Inputs taking part in a correlation, and the normal-score correlation Iman-Conover targets.
+  std::vector<std::size_t> corr_cols;
+  Eigen::MatrixXd score_corr;
+  if (rank_correlation.size() > 0) {
+    if (rank_correlation.rows() != static_cast<Eigen::Index>(d) || rank_correlation.cols() != rank_correlation.rows())
+      throw InputError(fmt::format("rank correlation matrix is {}x{}, expected {}x{}", rank_correlation.rows(),
+                                   rank_correlation.cols(), d, d));
+    for (std::size_t j = 0; j < d; ++j)
+      for (std::size_t l = 0; l < d; ++l)
+        if (j != l && rank_correlation(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(l)) != 0) {
+          corr_cols.push_back(j);
+          break;
+        }
+    const auto m = static_cast<Eigen::Index>(corr_cols.size());
+    score_corr.resize(m, m);
+    for (Eigen::Index a = 0; a < m; ++a)
+      for (Eigen::Index b = 0; b < m; ++b)
+        score_corr(a, b) = a == b ? 1.0
+                                  : normal_score_correlation(rank_correlation(static_cast<Eigen::Index>(corr_cols[a]),
+                                                                              static_cast<Eigen::Index>(corr_cols[b])));
+    if (m > 0 && Eigen::LLT<Eigen::MatrixXd>(score_corr).info() != Eigen::Success)
+      throw InputError("rank correlation matrix is not positive definite: the pairs given contradict each other");
+  }
+
+  SampleTable t;
+  t.size = n_total;
+  t.outputs.assign(k_out, std::vector<double>(n_total));
+  t.status.assign(n_total, 0);
+  if (keep_inputs) t.inputs.assign(d, std::vector<double>(n_total));
+  t.replicate_offsets = options.method == SamplingMethod::mc ? std::vector<std::size_t>{0, n_total} : sampler.offsets();
+
+  const std::size_t groups = sampler.group_count();
+  std::atomic<std::size_t> done{0};
+  std::atomic<bool> failed{false};
+  std::string failure;
+  constexpr std::size_t block = 1024;
+#pragma omp parallel num_threads(sweep_thread_count(options))
+  {
+    std::vector<double> u, x(d * block);
+    std::vector<const double*> in_ptr(d);
+    std::vector<double*> out_ptr(k_out);
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t g = 0; g < groups; ++g) {
+      if (failed.load()) continue;
+      const std::size_t n = sampler.group_size(g), off = sampler.group_offset(g);
+      u.resize(n * d);
+      try {
+        sampler.fill(g, u.data());
+        if (!corr_cols.empty()) iman_conover(u.data(), n, corr_cols, score_corr, options.seed, g);
+      } catch (const std::exception& e) {
+#pragma omp critical
+        failure = e.what();
+        failed = true;
+        continue;
+      }
+      for (std::size_t s = 0; s < n; s += block) {
+        const std::size_t nb = std::min(block, n - s);
+        for (std::size_t j = 0; j < d; ++j) {
+          double* xj = keep_inputs ? t.inputs[j].data() + off + s : x.data() + j * block;
+          const double* uj = u.data() + j * n + s;
+          for (std::size_t i = 0; i < nb; ++i) xj[i] = marginals[j].quantile(uj[i]);
+          in_ptr[j] = xj;
+        }
+        for (std::size_t k = 0; k < k_out; ++k) out_ptr[k] = t.outputs[k].data() + off + s;
+        model.evaluate(nb, in_ptr.data(), out_ptr.data(), t.status.data() + off + s);
+      }
+      const std::size_t finished = ++done;
+      if (progress && omp_get_thread_num() == 0) progress(static_cast<double>(finished) / static_cast<double>(groups));
+    }
+  }
+  if (failed) throw InputError(failure);
+  if (progress) progress(1.0);
+  return t;
+}
+
+}  // namespace granjump

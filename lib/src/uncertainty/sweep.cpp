@@ -1,0 +1,437 @@
+#include "granjump/uncertainty/sweep.h"
+
+#include <gsl/gsl_cdf.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "granjump/core/atomic_file.h"
+#include "granjump/core/errors.h"
+
+namespace granjump {
+
+void apply_spec_defaults(const SweepSpec& spec, SweepSettings& s, const std::vector<std::string>& cli) {
+  auto from_cli = [&](const char* name) { return std::find(cli.begin(), cli.end(), name) != cli.end(); };
+  const std::string where = spec.source.empty() ? "spec" : spec.source;
+  if (spec.method && !from_cli("method")) s.sampling.method = parse_sampling_method(*spec.method, where + ": sweep.method");
+  if (spec.sequence && !from_cli("sequence"))
+    s.sampling.sequence = parse_qmc_sequence(*spec.sequence, where + ": sweep.sequence");
+  if (spec.samples && !from_cli("samples")) s.sampling.samples = *spec.samples;
+  if (spec.seed && !from_cli("seed")) s.sampling.seed = *spec.seed;
+  if (spec.replicates && !from_cli("replicates")) s.sampling.replicates = *spec.replicates;
+  if (spec.quantiles && !from_cli("quantiles")) s.quantiles = *spec.quantiles;
+  if (spec.confidence && !from_cli("confidence")) s.confidence = *spec.confidence;
+  if (spec.dam_height_m && !from_cli("dam-height")) s.dam_height_m = spec.dam_height_m;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+bool replicated(const SweepSettings& s) { return s.sampling.method != SamplingMethod::mc; }
+
+// Valid values of output column `col` in [first, last).
+std::vector<double> valid_values(const SampleTable& t, std::size_t col, std::size_t first, std::size_t last) {
+  std::vector<double> v;
+  v.reserve(last - first);
+  const double* x = t.outputs[col].data();
+  for (std::size_t i = first; i < last; ++i)
+    if (t.status[i] == 0) v.push_back(x[i]);
+  return v;
+}
+
+struct OutputWork {
+  OutputSummary summary;
+  double level_lo = 0, level_hi = 0;  // q_0.001, q_0.999 (exceedance range)
+};
+
+OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings& s) {
+  OutputWork w;
+  OutputSummary& r = w.summary;
+  r.output = out;
+  const auto col = static_cast<std::size_t>(out);
+  std::vector<double> v = valid_values(t, col, 0, t.size);
+  const std::size_t n = v.size();
+  const auto [mean, sd] = mean_and_sd(v.data(), n);
+  r.mean = mean, r.sd = sd;
+  const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
+  r.min = *mn, r.max = *mx;
+  std::vector<std::size_t> ranks;
+  for (double p : s.quantiles) {
+    ranks.push_back(quantile_rank(n, p));
+    if (!replicated(s)) {
+      const auto [l, u] = order_statistic_interval(n, p, s.confidence);
+      ranks.push_back(l), ranks.push_back(u);
+    }
+  }
+  ranks.push_back(quantile_rank(n, 0.001));
+  ranks.push_back(quantile_rank(n, 0.999));
+  const std::vector<double> os = select_order_statistics(v, ranks);
+  std::size_t k = 0;
+  for (double p : s.quantiles) {
+    QuantileEstimate q;
+    q.p = p, q.value = os[k++];
+    if (!replicated(s)) q.interval = {os[k], os[k + 1]}, k += 2;
+    r.quantiles.push_back(q);
+  }
+  w.level_lo = os[k], w.level_hi = os[k + 1];
+  if (!replicated(s)) {
+    const double half = n > 1 ? gsl_cdf_tdist_Pinv(0.5 + 0.5 * s.confidence, static_cast<double>(n - 1)) * sd /
+                                    std::sqrt(static_cast<double>(n))
+                              : 0.0;
+    r.mean_interval = {mean - half, mean + half};
+    return w;
+  }
+  // Replicated designs: the spread of the R replicate estimates.
+  const auto& off = t.replicate_offsets;
+  const std::size_t reps = off.size() - 1;
+  std::vector<double> means;
+  std::vector<std::vector<double>> qs(s.quantiles.size());
+  for (std::size_t g = 0; g < reps; ++g) {
+    std::vector<double> rv = valid_values(t, col, off[g], off[g + 1]);
+    if (rv.empty()) continue;
+    means.push_back(mean_and_sd(rv.data(), rv.size()).first);
+    std::vector<std::size_t> rr;
+    for (double p : s.quantiles) rr.push_back(quantile_rank(rv.size(), p));
+    const std::vector<double> ro = select_order_statistics(rv, rr);
+    for (std::size_t i = 0; i < ro.size(); ++i) qs[i].push_back(ro[i]);
+  }
+  r.mean_interval = replicate_interval(means, mean, s.confidence);
+  for (std::size_t i = 0; i < qs.size(); ++i) r.quantiles[i].interval = replicate_interval(qs[i], r.quantiles[i].value, s.confidence);
+  return w;
+}
+
+// P(required height > H) for every level of `levels` (ascending), with intervals.
+std::vector<ProbabilityEstimate> exceedance(const SampleTable& t, const std::vector<double>& levels,
+                                            const SweepSettings& s) {
+  const auto col = static_cast<std::size_t>(SweepOutput::required_height_m);
+  const auto& off = t.replicate_offsets;
+  const std::size_t reps = off.size() - 1, m = levels.size();
+  // counts[g][j] = samples of group g with x > levels[j]; valid[g] = valid samples of group g.
+  std::vector<std::vector<std::size_t>> counts(reps, std::vector<std::size_t>(m + 1, 0));
+  std::vector<std::size_t> valid(reps, 0);
+  for (std::size_t g = 0; g < reps; ++g) {
+    std::vector<std::size_t> below(m + 1, 0);  // below[j]: samples with exactly j levels < x
+    const double* x = t.outputs[col].data();
+    for (std::size_t i = off[g]; i < off[g + 1]; ++i) {
+      if (t.status[i] != 0) continue;
+      ++valid[g];
+      ++below[static_cast<std::size_t>(std::lower_bound(levels.begin(), levels.end(), x[i]) - levels.begin())];
+    }
+    // x > levels[j] <=> more than j levels are below x.
+    std::size_t acc = 0;
+    for (std::size_t j = m; j-- > 0;) {
+      acc += below[j + 1];
+      counts[g][j] = acc;
+    }
+  }
+  std::size_t n_valid = 0;
+  for (auto v : valid) n_valid += v;
+  std::vector<ProbabilityEstimate> out;
+  for (std::size_t j = 0; j < m; ++j) {
+    std::size_t k = 0;
+    for (std::size_t g = 0; g < reps; ++g) k += counts[g][j];
+    ProbabilityEstimate e;
+    e.level_m = levels[j];
+    e.probability = static_cast<double>(k) / static_cast<double>(n_valid);
+    if (!replicated(s)) {
+      e.interval = clopper_pearson(k, n_valid, s.confidence);
+    } else {
+      std::vector<double> ps;
+      for (std::size_t g = 0; g < reps; ++g)
+        if (valid[g]) ps.push_back(static_cast<double>(counts[g][j]) / static_cast<double>(valid[g]));
+      e.interval = replicate_interval(ps, e.probability, s.confidence);
+      e.interval.lo = std::max(0.0, e.interval.lo), e.interval.hi = std::min(1.0, e.interval.hi);
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace
+
+SweepResult run_sweep(const SweepSpec& spec, const SweepSettings& settings, const ProgressFn& progress) {
+  for (double p : settings.quantiles)
+    if (!(p > 0 && p < 1)) throw InputError(fmt::format("--quantiles: {} is not a probability in (0, 1)", p));
+  if (settings.quantiles.empty()) throw InputError("--quantiles: give at least one probability in (0, 1)");
+  if (!(settings.confidence > 0 && settings.confidence < 1))
+    throw InputError(fmt::format("--confidence = {}: expected 0 < confidence < 1", settings.confidence));
+  if (settings.dam_height_m && !(*settings.dam_height_m > 0))
+    throw InputError(fmt::format("--dam-height = {} m: expected a dam height > 0 m", *settings.dam_height_m));
+  settings.sampling.validate();
+
+  SweepResult r;
+  r.spec = spec;
+  r.settings = settings;
+  const Dimension dim = spec.dim == "2d" ? Dimension::two_d : Dimension::three_d;
+  r.coefficients = load_coefficients(spec.coefficients.empty() ? default_coefficient_set() : spec.coefficients, dim);
+  const ChainSweepModel model(spec, r.coefficients);
+  r.uncertain = model.uncertain();
+  r.threads = sweep_thread_count(settings.sampling);
+  r.samples = settings.sampling.samples;
+
+  const auto t0 = Clock::now();
+  r.table = draw_and_evaluate(model.marginals(), model.rank_correlation(), model, settings.sampling,
+                              settings.keep_inputs, progress);
+  r.seconds_sampling = seconds_since(t0);
+
+  const auto t1 = Clock::now();
+  std::vector<std::size_t> cause_count(static_cast<std::size_t>(SampleCause::count), 0);
+  for (std::uint8_t st : r.table.status) ++cause_count[st];
+  r.valid = cause_count[0];
+  for (std::size_t c = 1; c < cause_count.size(); ++c)
+    if (cause_count[c]) r.causes.emplace_back(static_cast<SampleCause>(c), cause_count[c]);
+  if (r.valid == 0) {
+    std::string why;
+    for (const auto& [c, k] : r.causes) why += fmt::format("; {}: {}", describe(c), k);
+    throw NoJumpError(fmt::format("no sample of {} has a design value{}", r.samples, why));
+  }
+  if (replicated(settings))
+    for (std::size_t g = 0; g + 1 < r.table.replicate_offsets.size(); ++g) {
+      bool any = false;
+      for (std::size_t i = r.table.replicate_offsets[g]; i < r.table.replicate_offsets[g + 1] && !any; ++i)
+        any = r.table.status[i] == 0;
+      if (!any) r.warnings.push_back(fmt::format("replicate {} has no valid sample: its intervals use fewer replicates", g));
+    }
+
+  std::vector<OutputWork> work(sweep_output_count);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min(r.threads, sweep_output_count))
+  for (int k = 0; k < sweep_output_count; ++k) work[static_cast<std::size_t>(k)] = summarise(r.table, static_cast<SweepOutput>(k), settings);
+  for (const auto& w : work) r.outputs.push_back(w.summary);
+
+  const OutputWork& hw = work[static_cast<std::size_t>(SweepOutput::required_height_m)];
+  std::vector<double> levels;
+  const int m = std::max(2, settings.exceedance_points);
+  for (int j = 0; j < m; ++j) levels.push_back(hw.level_lo + (hw.level_hi - hw.level_lo) * j / (m - 1.0));
+  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+  r.exceedance = exceedance(r.table, levels, settings);
+  if (settings.dam_height_m) r.overflow = exceedance(r.table, {*settings.dam_height_m}, settings).front();
+  r.seconds_statistics = seconds_since(t1);
+
+  if (settings.sensitivity) {
+    const auto t2 = Clock::now();
+    SamplingOptions so = settings.sampling;
+    so.samples = settings.sensitivity_samples;
+    r.sensitivity = sobol_indices(model.marginals(), model, static_cast<std::size_t>(SweepOutput::required_height_m),
+                                  so, settings.bootstrap, settings.confidence);
+    r.seconds_sensitivity = seconds_since(t2);
+    if (!spec.correlations.empty())
+      r.warnings.push_back("Sobol indices assume independent inputs: the rank correlations of the spec are not "
+                           "applied to the sensitivity design");
+    if (r.sensitivity->rows_used < r.sensitivity->base_rows)
+      r.warnings.push_back(fmt::format("Sobol indices: {} of {} rows dropped (a run without a design value); the "
+                                       "indices are those of the valid region",
+                                       r.sensitivity->base_rows - r.sensitivity->rows_used, r.sensitivity->base_rows));
+  }
+  if (r.valid < r.samples)
+    r.warnings.push_back(fmt::format("{} of {} samples ({:.3g} %) have no design value (see the causes above); the "
+                                     "statistics are conditional on a standing jump forming",
+                                     r.samples - r.valid, r.samples, 100.0 * (r.samples - r.valid) / r.samples));
+  if (r.coefficients.provisional)
+    r.warnings.push_back(fmt::format("coefficients '{}' are PROVISIONAL ({}): treat L and the heights as indicative",
+                                     r.coefficients.name, r.coefficients.source_file));
+  return r;
+}
+
+std::string SweepResult::interval_method() const {
+  const int c = static_cast<int>(std::lround(100 * settings.confidence));
+  if (settings.sampling.method == SamplingMethod::mc)
+    return fmt::format("{} % intervals: quantiles by order statistics (exact binomial, distribution-free), "
+                       "probabilities by Clopper-Pearson, means by Student t",
+                       c);
+  return fmt::format("{} % intervals: Student t on the spread of the {} independent {} replicates", c,
+                     settings.sampling.replicates, to_string(settings.sampling.method));
+}
+
+namespace {
+
+std::string method_line(const SweepResult& r) {
+  const auto& o = r.settings.sampling;
+  std::string m = to_string(o.method);
+  if (o.method == SamplingMethod::qmc)
+    m += o.sequence == QmcSequence::sobol ? " (Sobol, digital shift)" : " (Halton, random shift)";
+  if (o.method != SamplingMethod::mc) m += fmt::format(", {} replicates", o.replicates);
+  return m;
+}
+
+std::string pct(double p) { return fmt::format("{:g} %", 100 * p); }
+
+}  // namespace
+
+std::string SweepResult::text_report() const {
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  fmt::format_to(out, "granjump sweep{}\n", spec.source.empty() ? "" : ": " + spec.source);
+  fmt::format_to(out, "  method {}, {} samples, seed {}, {} thread(s); sampling {:.3f} s, statistics {:.3f} s\n",
+                 method_line(*this), samples, settings.sampling.seed, threads, seconds_sampling, seconds_statistics);
+  fmt::format_to(out, "  coefficients '{}' ({}, {}): gamma = {:g}, beta = {:g}\n", coefficients.name, spec.dim,
+                 coefficients.provisional ? "provisional" : "calibrated", coefficients.gamma, coefficients.beta);
+  fmt::format_to(out, "uncertain inputs ({}):\n", uncertain.size());
+  for (const auto& in : uncertain) fmt::format_to(out, "  {:<13} [{}] {}\n", in.key, in.unit, in.text);
+  for (const auto& c : spec.correlations) fmt::format_to(out, "  rank correlation ({}, {}) = {:g}\n", c.a, c.b, c.rank);
+  fmt::format_to(out, "samples: {} valid of {} ({:.4g} %)\n", valid, samples, 100.0 * valid / samples);
+  for (const auto& [c, k] : causes)
+    fmt::format_to(out, "  no design value: {} samples ({:.3g} %): {}\n", k, 100.0 * k / samples, describe(c));
+  fmt::format_to(out, "{}\n", interval_method());
+  for (const auto& o : outputs) {
+    const char* u = output_unit(o.output);
+    fmt::format_to(out, "{} [{}]: mean {:.5g} {} ({:.5g} to {:.5g}), sd {:.4g} {}, range {:.4g} to {:.4g} {}\n",
+                   output_label(o.output), u, o.mean, u, o.mean_interval.lo, o.mean_interval.hi, o.sd, u, o.min,
+                   o.max, u);
+    for (const auto& q : o.quantiles)
+      fmt::format_to(out, "  {:>7} quantile {:10.5g} {}   CI {:.5g} to {:.5g} {}\n", pct(q.p), q.value, u,
+                     q.interval.lo, q.interval.hi, u);
+  }
+  fmt::format_to(out, "exceedance P(required dam height > H), given a jump forms:\n");
+  const std::size_t step = std::max<std::size_t>(1, exceedance.size() / 8);
+  for (std::size_t i = 0; i < exceedance.size(); i += step) {
+    const auto& e = exceedance[i];
+    fmt::format_to(out, "  H = {:8.4g} m   P = {:.4g}   CI {:.4g} to {:.4g}\n", e.level_m, e.probability,
+                   e.interval.lo, e.interval.hi);
+  }
+  if (overflow)
+    fmt::format_to(out, "overflow probability of a {:g} m dam: P(required height > {:g} m) = {:.5g} (CI {:.5g} to {:.5g})\n",
+                   overflow->level_m, overflow->level_m, overflow->probability, overflow->interval.lo,
+                   overflow->interval.hi);
+  if (sensitivity) {
+    const auto& s = *sensitivity;
+    fmt::format_to(out,
+                   "Sobol indices of the required dam height (Saltelli 2010 first order, Jansen total; {} base rows, "
+                   "{} runs, {} rows used, bootstrap {} resamples, {:.3f} s):\n",
+                   s.base_rows, s.evaluations, s.rows_used, s.bootstrap, seconds_sensitivity);
+    fmt::format_to(out, "  {:<13} {:>8} {:>19} {:>8} {:>19}\n", "input", "S_i", "CI", "ST_i", "CI");
+    for (std::size_t i = 0; i < s.indices.size(); ++i) {
+      const auto& x = s.indices[i];
+      fmt::format_to(out, "  {:<13} {:8.4f} [{:7.4f}, {:7.4f}] {:8.4f} [{:7.4f}, {:7.4f}]\n", uncertain[i].key, x.first,
+                     x.first_interval.lo, x.first_interval.hi, x.total, x.total_interval.lo, x.total_interval.hi);
+    }
+  }
+  for (const auto& w : warnings) fmt::format_to(out, "warning: {}\n", w);
+  return fmt::to_string(b);
+}
+
+std::string SweepResult::to_json() const {
+  using nlohmann::json;
+  json j;
+  j["spec"] = spec.source;
+  j["method"] = to_string(settings.sampling.method);
+  if (settings.sampling.method == SamplingMethod::qmc) j["sequence"] = to_string(settings.sampling.sequence);
+  if (settings.sampling.method != SamplingMethod::mc) j["replicates"] = settings.sampling.replicates;
+  j["samples"] = samples;
+  j["seed"] = settings.sampling.seed;
+  j["threads"] = threads;
+  j["seconds"] = {{"sampling", seconds_sampling}, {"statistics", seconds_statistics}, {"sensitivity", seconds_sensitivity}};
+  j["coefficients"] = {{"name", coefficients.name}, {"dim", spec.dim}, {"provisional", coefficients.provisional},
+                       {"gamma", coefficients.gamma}, {"beta", coefficients.beta}};
+  json ins = json::array();
+  for (const auto& in : uncertain) ins.push_back({{"key", in.key}, {"unit", in.unit}, {"distribution", in.text}});
+  j["uncertain_inputs"] = ins;
+  json corr = json::array();
+  for (const auto& c : spec.correlations) corr.push_back({{"between", {c.a, c.b}}, {"rank", c.rank}});
+  j["correlations"] = corr;
+  j["valid"] = valid;
+  json causes_j = json::object();
+  for (const auto& [c, k] : causes) causes_j[describe(c)] = k;
+  j["no_design_value"] = causes_j;
+  j["confidence"] = settings.confidence;
+  j["interval_method"] = interval_method();
+  json outs = json::object();
+  for (const auto& o : outputs) {
+    json q = json::array();
+    for (const auto& e : o.quantiles) q.push_back({{"p", e.p}, {"value", e.value}, {"lo", e.interval.lo}, {"hi", e.interval.hi}});
+    outs[output_key(o.output)] = {{"unit", output_unit(o.output)}, {"mean", o.mean},
+                                  {"mean_lo", o.mean_interval.lo},  {"mean_hi", o.mean_interval.hi},
+                                  {"sd", o.sd},                     {"min", o.min},
+                                  {"max", o.max},                   {"quantiles", q}};
+  }
+  j["outputs"] = outs;
+  json ex = json::array();
+  for (const auto& e : exceedance)
+    ex.push_back({{"height_m", e.level_m}, {"p", e.probability}, {"lo", e.interval.lo}, {"hi", e.interval.hi}});
+  j["exceedance_required_height"] = ex;
+  if (overflow)
+    j["overflow"] = {{"dam_height_m", overflow->level_m}, {"p", overflow->probability}, {"lo", overflow->interval.lo},
+                     {"hi", overflow->interval.hi}};
+  if (sensitivity) {
+    json s = json::object();
+    for (std::size_t i = 0; i < sensitivity->indices.size(); ++i) {
+      const auto& x = sensitivity->indices[i];
+      s[uncertain[i].key] = {{"first", x.first}, {"first_lo", x.first_interval.lo}, {"first_hi", x.first_interval.hi},
+                             {"total", x.total}, {"total_lo", x.total_interval.lo}, {"total_hi", x.total_interval.hi}};
+    }
+    j["sobol_required_height"] = {{"indices", s},
+                                  {"base_rows", sensitivity->base_rows},
+                                  {"rows_used", sensitivity->rows_used},
+                                  {"evaluations", sensitivity->evaluations},
+                                  {"bootstrap", sensitivity->bootstrap}};
+  }
+  j["warnings"] = warnings;
+  return j.dump(2) + "\n";
+}
+
+std::string SweepResult::to_csv() const {
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  fmt::format_to(out, "output,statistic,p,value,lo,hi,unit\n");
+  for (const auto& o : outputs) {
+    const char* k = output_key(o.output);
+    const char* u = output_unit(o.output);
+    fmt::format_to(out, "{},mean,,{:.10g},{:.10g},{:.10g},{}\n", k, o.mean, o.mean_interval.lo, o.mean_interval.hi, u);
+    fmt::format_to(out, "{},sd,,{:.10g},,,{}\n", k, o.sd, u);
+    for (const auto& q : o.quantiles)
+      fmt::format_to(out, "{},quantile,{:g},{:.10g},{:.10g},{:.10g},{}\n", k, q.p, q.value, q.interval.lo,
+                     q.interval.hi, u);
+  }
+  for (const auto& e : exceedance)
+    fmt::format_to(out, "required_height_m,exceedance,{:.10g},{:.10g},{:.10g},{:.10g},m\n", e.level_m, e.probability,
+                   e.interval.lo, e.interval.hi);
+  if (overflow)
+    fmt::format_to(out, "required_height_m,overflow,{:.10g},{:.10g},{:.10g},{:.10g},m\n", overflow->level_m,
+                   overflow->probability, overflow->interval.lo, overflow->interval.hi);
+  if (sensitivity)
+    for (std::size_t i = 0; i < sensitivity->indices.size(); ++i) {
+      const auto& x = sensitivity->indices[i];
+      fmt::format_to(out, "required_height_m,sobol_first,{},{:.6g},{:.6g},{:.6g},-\n", uncertain[i].key, x.first,
+                     x.first_interval.lo, x.first_interval.hi);
+      fmt::format_to(out, "required_height_m,sobol_total,{},{:.6g},{:.6g},{:.6g},-\n", uncertain[i].key, x.total,
+                     x.total_interval.lo, x.total_interval.hi);
+    }
+  return fmt::to_string(b);
+}
+
+void write_sample_table(const SweepResult& r, const std::filesystem::path& file) {
+  if (r.table.inputs.size() != r.uncertain.size())
+    throw std::logic_error("write_sample_table: the sweep did not keep its inputs (settings.keep_inputs)");
+  AtomicFile f(file);
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  fmt::format_to(out, "sample,status");
+  for (const auto& in : r.uncertain) fmt::format_to(out, ",{} [{}]", in.key, in.unit);
+  for (int k = 0; k < sweep_output_count; ++k)
+    fmt::format_to(out, ",{} [{}]", output_key(static_cast<SweepOutput>(k)), output_unit(static_cast<SweepOutput>(k)));
+  fmt::format_to(out, "\n");
+  for (std::size_t i = 0; i < r.table.size; ++i) {
+    const auto st = static_cast<SampleCause>(r.table.status[i]);
+    fmt::format_to(out, "{},\"{}\"", i, st == SampleCause::valid ? "valid" : describe(st));
+    for (const auto& col : r.table.inputs) fmt::format_to(out, ",{:.9g}", col[i]);
+    for (const auto& col : r.table.outputs) {
+      if (st == SampleCause::valid) fmt::format_to(out, ",{:.9g}", col[i]);
+      else fmt::format_to(out, ",");
+    }
+    fmt::format_to(out, "\n");
+    if (b.size() > (1u << 20)) {
+      f.stream().write(b.data(), static_cast<std::streamsize>(b.size()));
+      b.clear();
+    }
+  }
+  f.stream().write(b.data(), static_cast<std::streamsize>(b.size()));
+  f.commit();
+}
+
+}  // namespace granjump
