@@ -1,0 +1,67 @@
+// `granjump calibrate`: fit alpha (4.1), beta (4.2), gamma (4.3) to a results table and write a
+// coefficient file. Parses, calls the library (granjump/validation/calibration.h), prints.
+#include <fmt/core.h>
+
+#include <memory>
+
+#include "commands.h"
+#include "granjump/core/atomic_file.h"
+#include "granjump/core/errors.h"
+#include "granjump/validation/calibration.h"
+
+namespace granjump::cli {
+
+namespace {
+
+struct CalibrateOptions {
+  std::string data, dim, out, name = "dem", case_set, objective = "log";
+  int bootstrap = 2000;
+  std::uint64_t seed = 20230757;
+  double confidence = 0.95;
+};
+
+}  // namespace
+
+void register_calibrate(CLI::App& app) {
+  auto opt = std::make_shared<CalibrateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "calibrate", "Fit alpha (4.1), beta (4.2), gamma (4.3) to a results table; optionally write a coefficient file");
+  sub->add_option("--data", opt->data, "results table (CSV, columns of manuals/validation.md)")->required();
+  sub->add_option("--dim", opt->dim, "2d or 3d: which rows to fit")->required()->check(CLI::IsMember({"2d", "3d"}));
+  sub->add_option("--out", opt->out, "write the coefficient set to this TOML file (loadable by --coefficients)");
+  sub->add_option("--name", opt->name, "name of the coefficient set written (default dem)");
+  sub->add_option("--case-set", opt->case_set, "the case set the table comes from, for the provenance "
+                                               "(e.g. data/validation/index.toml)");
+  sub->add_option("--objective", opt->objective, "log (least squares on log residuals, default) or figure6 "
+                                                 "(least squares on 2(P-M)/(P+M))")
+      ->check(CLI::IsMember({"log", "figure6"}));
+  sub->add_option("--bootstrap", opt->bootstrap, "bootstrap resamples over cases (default 2000; 0 = Jacobian only)");
+  sub->add_option("--seed", opt->seed, "bootstrap seed (default 20230757)");
+  sub->add_option("--confidence", opt->confidence, "level of the intervals (default 0.95)");
+  sub->callback([opt]() {
+    CalibrationOptions o;
+    o.dim = opt->dim == "2d" ? Dimension::two_d : Dimension::three_d;
+    o.objective = opt->objective == "log" ? CalibrationObjective::log_least_squares
+                                          : CalibrationObjective::figure6_error;
+    o.bootstrap_resamples = opt->bootstrap;
+    o.seed = opt->seed;
+    o.confidence = opt->confidence;
+    const Calibration c = calibrate(read_results_csv(opt->data), o);
+    fmt::print("{}", c.report());
+    if (opt->out.empty()) return;
+    CalibrationProvenance p;
+    p.name = opt->name;
+    p.data_file = opt->data;
+    p.case_set = opt->case_set;
+    p.commit = current_git_commit();
+    p.date = utc_timestamp();
+    p.command = fmt::format("granjump calibrate --data {} --dim {} --objective {} --bootstrap {} --seed {} "
+                            "--confidence {} --name {}{}{}",
+                            opt->data, opt->dim, opt->objective, opt->bootstrap, opt->seed, opt->confidence, opt->name,
+                            opt->case_set.empty() ? "" : " --case-set " + opt->case_set, " --out " + opt->out);
+    write_file_atomically(opt->out, coefficient_file_text(c, p));
+    fmt::print("wrote coefficient set '{}' ({}) to {}\n", opt->name, opt->dim, opt->out);
+  });
+}
+
+}  // namespace granjump::cli
