@@ -1,6 +1,7 @@
 #include "granjump/design/dam.h"
 
 #include <cmath>
+#include <utility>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
@@ -185,6 +186,21 @@ DesignResult size_dam(const DesignInput& input, const ScalingCoefficients& coeff
     throw NoJumpError(fmt::format("no standing jump balances: augmented Belanger with F = {:.6g}, L/h = {:.6g}, "
                                   "lambda = {:.6g}, R = {:.6g}, k = {:g}: {}",
                                   o.froude, o.length_over_h, o.lambda, o.density_ratio, input.chain.k, r.root_choice));
+  // Inputs far outside physical magnitudes (h ~ 1e300 m) can give results that overflow double
+  // precision (loads ~ rho g h^2); refuse them rather than print inf or NaN (tests/fuzz).
+  const std::pair<const char*, double> reported[] = {
+      {"L/h", o.length_over_h}, {"L [m]", o.length_m}, {"L/d", o.length_over_d}, {"lambda", o.lambda},
+      {"h2 [m]", o.downstream_height_m}, {"u2 [m/s]", o.downstream_velocity_m_s},
+      {"Fr2", o.downstream_froude_classic}, {"classic h2/h", o.height_ratio_classic},
+      {"u_s [m/s]", o.slip_velocity_m_s}, {"F_s", o.froude_basal},
+      {"run-up height [m]", o.criterion_height_m[2]}, {"required dam height [m]", o.required_height_m},
+      {"load per width [N/m]", o.load_per_width_n_m}, {"condition number", o.balance.condition_number}};
+  for (const auto& [name, value] : reported)
+    if (!std::isfinite(value))
+      throw InputError(fmt::format("inputs h = {} m, u = {} m/s, d = {} m, rho_p = {} kg/m^3 give {} = {}: not "
+                                   "representable in double precision; expected physical magnitudes",
+                                   input.chain.h_m, input.chain.u_m_s, input.chain.d_m, input.chain.rho_p_kg_m3,
+                                   name, value));
   r.warnings = studied_range_warnings(input);
   if (coefficients.provisional)
     r.warnings.push_back(fmt::format("coefficients '{}' are PROVISIONAL: derived from facts the paper states, not "
