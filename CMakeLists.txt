@@ -15,6 +15,13 @@ endif()
 option(GRANJUMP_BUILD_TESTS "Build the test suite" ${GRANJUMP_TOP_LEVEL})
 option(GRANJUMP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${GRANJUMP_TOP_LEVEL})
 option(GRANJUMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GRANJUMP_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies GRANJUMP_SANITIZE)" OFF)
+if(GRANJUMP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GRANJUMP_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  set(GRANJUMP_SANITIZE ON CACHE BOOL "Build with AddressSanitizer and UndefinedBehaviorSanitizer" FORCE)
+endif()
 
 include(GNUInstallDirs)
 
@@ -31,8 +38,14 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(granjump_warnings INTERFACE)
 target_compile_options(granjump_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(GRANJUMP_SANITIZE)
-  target_compile_options(granjump_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(granjump_warnings INTERFACE -fsanitize=address,undefined)
+  # -fno-sanitize-recover: a UBSan report aborts (fails the test) instead of printing and going on.
+  target_compile_options(granjump_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer)
+  target_link_options(granjump_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
+  if(GRANJUMP_FUZZ)
+    # Coverage instrumentation for libFuzzer in everything we compile; the fuzz targets add the driver.
+    target_compile_options(granjump_warnings INTERFACE -fsanitize=fuzzer-no-link)
+  endif()
 endif()
 
 add_subdirectory(lib)

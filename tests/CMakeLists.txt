@@ -18,6 +18,9 @@ add_subdirectory(cli)
 add_subdirectory(install)
 add_subdirectory(stress)    # issue 8: edge-of-physics stress, interrupted writes, bad input
 add_subdirectory(property)  # issue 8: monotonicity and scale invariance
+if(GRANJUMP_FUZZ)
+  add_subdirectory(fuzz)    # issue 8: libFuzzer targets (clang, sanitizers)
+endif()
 if(GRANJUMP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

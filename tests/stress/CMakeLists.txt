@@ -3,5 +3,66 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 
-granjump_unit_test(stress_test froude_stress_test.cpp balance_stress_test.cpp)
+granjump_unit_test(stress_test froude_stress_test.cpp balance_stress_test.cpp atomic_file_stress_test.cpp)
 target_link_libraries(stress_test PRIVATE PkgConfig::MPFR)
+
+# The bad-input contract (issue 8, item 4; the table in manuals/user-guide.md, "Errors and exit
+# codes"): each row is one test; expect_error.sh requires the exit code, an empty stdout and exactly
+# one line on stderr matching the pattern (file/key/flag, value, what was expected).
+# granjump_error_test(<name> <exit code> <regex> <args>...)
+set(GJ_BAD ${CMAKE_CURRENT_SOURCE_DIR}/bad-input)
+set(GJ_EX ${PROJECT_SOURCE_DIR}/examples/catching-dam.toml)
+function(granjump_error_test name rc regex)
+  add_test(NAME badinput.${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh ${rc} ${regex} $<TARGET_FILE:granjump_cli> ${ARGN})
+  set_tests_properties(badinput.${name} PROPERTIES ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endfunction()
+# Usage (exit 2)
+granjump_error_test(no_subcommand 2 "subcommand")
+granjump_error_test(unknown_flag 2 "--speed" size --case ${GJ_EX} --speed 3)
+granjump_error_test(flag_not_a_number 2 "--u = abc: expected a number" size --case ${GJ_EX} --u abc)
+granjump_error_test(bad_format 2 "--format: abc not in" size --case ${GJ_EX} --format abc)
+# Flag values out of range (exit 2): key, flag, value, unit, expected range
+granjump_error_test(flag_negative 2 "h \\(--h\\) = -1 m: out of range, expected h > 0 m" size --case ${GJ_EX} --h -1)
+granjump_error_test(flag_nan 2 "phi \\(--phi\\) = nan -: out of range, expected 0 < phi < 1" size --case ${GJ_EX} --phi nan)
+granjump_error_test(flag_inf 2 "u \\(--u\\) = inf m/s: out of range, expected u > 0" size --case ${GJ_EX} --u inf)
+granjump_error_test(slope_90 2 "slope_deg \\(--slope-deg\\) = 90 deg: out of range, expected 0 < slope_deg < 90"
+  size --case ${GJ_EX} --slope-deg 90)
+granjump_error_test(slope_0 2 "slope_deg \\(--slope-deg\\) = 0 deg: out of range" size --case ${GJ_EX} --slope-deg 0)
+granjump_error_test(runup_below_1 2 "runup_lambda \\(--runup-lambda\\) = 0.5 -: out of range, expected runup_lambda >= 1"
+  size --case ${GJ_EX} --runup-lambda 0.5)
+granjump_error_test(phi_down_below_phi 2 "phi_down \\(--phi-down\\) = 0.3 -: out of range, expected phi <= phi_down < 1"
+  size --case ${GJ_EX} --phi-down 0.3)
+granjump_error_test(bad_dim 2 "dim \\(--dim\\) = '4d': expected '2d' or '3d'" size --case ${GJ_EX} --dim 4d)
+granjump_error_test(missing_field 2 "missing input 'u' \\[m/s\\].*--u" size --h 1 --phi 0.5 --slope-deg 30 --d 0.04 --mu-b 0.3)
+granjump_error_test(missing_friction 2 "missing input 'mu_b'" size --h 1 --u 5 --phi 0.5 --slope-deg 30 --d 0.04)
+# Case files (exit 2): the file, the key, the value
+granjump_error_test(case_missing 2 "--case: no such file '.*does-not-exist.toml'" size --case ${GJ_BAD}/does-not-exist.toml)
+granjump_error_test(case_out_of_range 2 "phi \\(.*phi-out-of-range.toml\\) = 1.5 -: out of range, expected 0 < phi < 1"
+  size --case ${GJ_BAD}/phi-out-of-range.toml)
+granjump_error_test(case_unknown_key 2 "unknown-key.toml: unknown key 'speed'. known keys: dim, coefficients, h, u"
+  size --case ${GJ_BAD}/unknown-key.toml)
+granjump_error_test(case_wrong_type 2 "wrong-type.toml: key 'h' must be a number \\(m\\), got a string"
+  size --case ${GJ_BAD}/wrong-type.toml)
+granjump_error_test(case_syntax 2 "syntax-error.toml:4:5: not valid TOML" size --case ${GJ_BAD}/syntax-error.toml)
+granjump_error_test(case_newline_in_key 2 "unknown key 'u\\\\nspeed'" size --case ${GJ_BAD}/newline-in-key.toml)
+granjump_error_test(case_grain_thicker 2 "d \\(.*\\) = 0.04 m: out of range, expected 0 < d < h"
+  size --case ${GJ_BAD}/grain-thicker-than-flow.toml)
+granjump_error_test(case_phi_above_packing 2 "phi \\(.*\\) = 0.7: exceeds the default phi_down = 0.64"
+  size --case ${GJ_BAD}/phi-above-packing.toml)
+granjump_error_test(case_overflow 2 "give load per width \\[N/m\\] = inf: not representable in double precision"
+  size --case ${GJ_BAD}/overflow.toml)
+# Coefficient sets and files (exit 2)
+granjump_error_test(coef_unknown_set 2 "--coefficients 'nope': no such coefficient set" size --case ${GJ_EX} --coefficients nope)
+granjump_error_test(coef_gamma_mismatch 2 "coefficients-gamma-mismatch.toml: gamma = 7 but alpha\\*beta = 6"
+  size --case ${GJ_EX} --coefficients ${GJ_BAD}/coefficients-gamma-mismatch.toml)
+granjump_error_test(coef_negative 2 "coefficients-negative.toml: key 'alpha' must be a positive finite number"
+  size --case ${GJ_EX} --coefficients ${GJ_BAD}/coefficients-negative.toml)
+granjump_error_test(coef_syntax 2 "coefficients-syntax.toml:2:" size --case ${GJ_EX} --coefficients ${GJ_BAD}/coefficients-syntax.toml)
+granjump_error_test(coef_wrong_dim 2 "key 'dim' is '2d', but a 3d set was asked for"
+  size --case ${GJ_EX} --coefficients ${PROJECT_SOURCE_DIR}/data/coefficients/provisional-2d.toml)
+# No physical solution (exit 3)
+granjump_error_test(subcritical 3 "no standing jump: incoming flow is subcritical, F = 0.46.* <= 1" size --case ${GJ_EX} --u 1)
+granjump_error_test(critical 3 "no standing jump: incoming flow is subcritical, F = 0.980444" size --case ${GJ_EX} --u 2.1)
+granjump_error_test(no_balance_root 3 "no standing jump balances: .*none has H = h2/h1 > 1"
+  size --case ${GJ_BAD}/no-balance-root.toml)
