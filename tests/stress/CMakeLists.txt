@@ -18,10 +18,10 @@ function(granjump_error_test name rc regex)
   set_tests_properties(badinput.${name} PROPERTIES ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endfunction()
 # Usage (exit 2)
-granjump_error_test(no_subcommand 2 "subcommand")
-granjump_error_test(unknown_flag 2 "--speed" size --case ${GJ_EX} --speed 3)
+granjump_error_test(no_subcommand 2 "A subcommand is required")
+granjump_error_test(unknown_flag 2 "The following arguments were not expected: 3 --speed" size --case ${GJ_EX} --speed 3)
 granjump_error_test(flag_not_a_number 2 "--u = abc: expected a number" size --case ${GJ_EX} --u abc)
-granjump_error_test(bad_format 2 "--format: abc not in" size --case ${GJ_EX} --format abc)
+granjump_error_test(bad_format 2 "--format: abc not in .text,brief,json." size --case ${GJ_EX} --format abc)
 # Flag values out of range (exit 2): key, flag, value, unit, expected range
 granjump_error_test(flag_negative 2 "h \\(--h\\) = -1 m: out of range, expected h > 0 m" size --case ${GJ_EX} --h -1)
 granjump_error_test(flag_nan 2 "phi \\(--phi\\) = nan -: out of range, expected 0 < phi < 1" size --case ${GJ_EX} --phi nan)
@@ -62,7 +62,12 @@ granjump_error_test(coef_syntax 2 "coefficients-syntax.toml:2:" size --case ${GJ
 granjump_error_test(coef_wrong_dim 2 "key 'dim' is '2d', but a 3d set was asked for"
   size --case ${GJ_EX} --coefficients ${PROJECT_SOURCE_DIR}/data/coefficients/provisional-2d.toml)
 # No physical solution (exit 3)
-granjump_error_test(subcritical 3 "no standing jump: incoming flow is subcritical, F = 0.46.* <= 1" size --case ${GJ_EX} --u 1)
+granjump_error_test(subcritical 3 "no standing jump: incoming flow is subcritical, F = 0.466878 <= 1" size --case ${GJ_EX} --u 1)
 granjump_error_test(critical 3 "no standing jump: incoming flow is subcritical, F = 0.980444" size --case ${GJ_EX} --u 2.1)
 granjump_error_test(no_balance_root 3 "no standing jump balances: .*none has H = h2/h1 > 1"
   size --case ${GJ_BAD}/no-balance-root.toml)
+
+# The existence map of manuals/theory.md ("Where the physical root stops existing"): a program that
+# prints figures, not a test.
+add_executable(stress_existence_boundary existence_boundary.cpp)
+target_link_libraries(stress_existence_boundary PRIVATE granjump::granjump granjump_warnings)

@@ -236,3 +236,40 @@ TEST(StressBalance, RandomAcrossRange) {
   }
   report("stress balance random", t);
 }
+
+// The existence boundary of manuals/theory.md: with H* = max(1, (Fr^2/(k R^2))^(1/3)),
+//   lambda_c = (k R^2 H*^3 - (2 Fr^2 + k) R H* + 2 Fr^2) / (R^2 H*^2 + R H*),
+// a physical root exists for lambda > lambda_c and none for lambda < lambda_c; below it the refusal
+// is "no root above 1" when Fr^2 < k R^2 (the root reaches H = 1) and "all supercritical" when
+// Fr^2 > k R^2 (the root reaches Fr2^2 = k).
+TEST(StressBalance, ExistenceBoundaryClosedForm) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> U(0, 1);
+  int checked = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const double R = 1 + 9 * U(rng), k = 0.3 + 2 * U(rng), fr2 = std::pow(10.0, -2 + 6 * U(rng));
+    if (std::fabs(fr2 / (k * R * R) - 1) < 1e-3) continue;  // the corner where both limits meet
+    const double Hs = std::max(1.0, std::cbrt(fr2 / (k * R * R)));
+    const double lc = (k * R * R * Hs * Hs * Hs - (2 * fr2 + k) * R * Hs + 2 * fr2) / (R * R * Hs * Hs + R * Hs);
+    const double step = 1e-6 * std::max(1.0, std::fabs(lc));
+    for (double lambda : {lc + step, lc + 10 * step, lc + 1 + std::fabs(lc)}) {
+      const BalanceSolution s = solve_augmented_belanger({fr2, R, lambda, k});
+      ASSERT_EQ(s.status, BalanceStatus::ok) << "above lambda_c=" << lc << ": Fr^2=" << fr2 << " R=" << R << " k=" << k
+                                             << " lambda=" << lambda;
+    }
+    const BalanceStatus why = fr2 < k * R * R ? BalanceStatus::no_root_above_one : BalanceStatus::no_subcritical_root;
+    for (double lambda : {lc - step, lc - 10 * step, lc - 1 - std::fabs(lc)}) {
+      const BalanceSolution s = solve_augmented_belanger({fr2, R, lambda, k});
+      // Just below lambda_c the refusal names the limit that was crossed; further below, the
+      // supercritical roots may also fall under H = 1, but no root qualifies either way.
+      if (lambda > lc - 100 * step)
+        ASSERT_EQ(s.status, why) << "below lambda_c=" << lc << ": Fr^2=" << fr2 << " R=" << R << " k=" << k
+                                 << " lambda=" << lambda;
+      else
+        ASSERT_NE(s.status, BalanceStatus::ok) << "far below lambda_c=" << lc << ": Fr^2=" << fr2 << " R=" << R;
+    }
+    ++checked;
+  }
+  std::printf("stress balance existence boundary: %d (Fr^2, R, k) triples, 6 lambdas each around lambda_c\n", checked);
+  EXPECT_GT(checked, 3900);
+}
