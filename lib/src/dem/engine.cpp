@@ -61,6 +61,7 @@ EngineConfig EngineConfig::from_scene(const Scene& s) {
   c.mu_w = s.mu_w;
   c.threads = s.run.threads;
   c.skin_m = s.run.skin_over_d * s.grains.d_m;
+  c.max_overlap_over_d = s.run.max_overlap_over_d;
   return c;
 }
 
@@ -98,6 +99,7 @@ class Engine::Impl {
   double part_diss[max_threads] = {};
   std::size_t part_contacts[max_threads] = {};
   std::int64_t part_worst[max_threads] = {};
+  std::vector<ContactRecord> records[max_threads];
   long error_step = -1;
   std::string error;
 
@@ -318,6 +320,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
     }
     double max_ov = 0, diss = 0;
     std::int64_t worst_id = -1;
+    if constexpr (BUD) records[t].clear();
     std::size_t ncontact = 0;
     const double* X = g.x.data();
     const double* Y = g.y.data();
@@ -406,6 +409,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
           }
           hx[k] = xi.x, hz[k] = xi.z;
           if constexpr (D == 3) hy[k] = xi.y;
+          if constexpr (BUD) records[t].push_back({g.id[i], g.id[j], fn, std::sqrt(dot(Ft, Ft)), mu});
           F = F + Ft;
           const W<D> tq = cross_nf(nrm, Ft);
           add_t(i, (-ri) * tq);
@@ -426,7 +430,8 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
       }
       const double m = mass[i], ri = R[i];
       sx += m * gx, sz += m * gz;  // gravity in the chute frame
-      auto wall = [&](V<D> nrm, double delta, double kn, double mu_wall, double& h0, double& h1, double& h2) {
+      auto wall = [&](V<D> nrm, double delta, double kn, double mu_wall, double& h0, double& h1, double& h2,
+                      std::int64_t wall_id) {
         // grain-wall contact: same normal law, the grain's own mass as effective mass
         const double cn = 2.0 * std::sqrt(m * kn) * bf;
         const V<D> vrel = vel(i);
@@ -452,6 +457,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
         }
         h0 = xi.x, h2 = xi.z;
         if constexpr (D == 3) h1 = xi.y;
+        if constexpr (BUD) records[t].push_back({g.id[i], wall_id, fn, std::sqrt(dot(Ft, Ft)), mu_wall});
         F = F + Ft;
         const W<D> tq = (-ri) * cross_nf(nrm, Ft);
         sx += F.x, sz += F.z;
@@ -463,7 +469,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
         V<D> nb;
         nb.z = 1.0;
         if (ri - Z[i] > max_ov) max_ov = ri - Z[i], worst_id = g.id[i];
-        wall(nb, ri - Z[i], kw, mu_b, bhx[i], bhy[i], bhz[i]);
+        wall(nb, ri - Z[i], kw, mu_b, bhx[i], bhy[i], bhz[i], -1);
       } else {
         bhx[i] = bhy[i] = bhz[i] = 0;
       }
@@ -479,7 +485,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
         V<D> nw;
         nw.x = ddx / dist, nw.z = ddz / dist;
         if (ri - dist > max_ov) max_ov = ri - dist, worst_id = g.id[i];
-        wall(nw, ri - dist, kw, mu_w, phx[p][i], phy[p][i], phz[p][i]);
+        wall(nw, ri - dist, kw, mu_w, phx[p][i], phy[p][i], phz[p][i], -2 - static_cast<std::int64_t>(p));
       }
       fx[i] = sx, fz[i] = sz, ty[i] = qy;
       if constexpr (D == 3) fy[i] = sy, tx[i] = qx, tz[i] = qz;
@@ -612,11 +618,10 @@ Engine::Engine(const EngineConfig& config, GrainState grains) : impl_(std::make_
     throw InputError(fmt::format("--threads {}: out of range, expected 1 <= threads <= {}", config.threads,
                                  max_threads));
   I.threads = config.threads;
-  const double le = std::log(config.grains.e);
-  I.beta_fac = -le / std::sqrt(pi * pi + le * le);
+  I.beta_fac = damping_ratio(config.grains);
   const double zeta = config.slope_deg * pi / 180.0;
-  I.gx = gravity_m_s2 * std::sin(zeta);   // g sin(zeta) along the slope
-  I.gz = -gravity_m_s2 * std::cos(zeta);  // -g cos(zeta) normal to the base
+  I.gx = config.gravity_m_s2 * std::sin(zeta);   // g sin(zeta) along the slope
+  I.gz = -config.gravity_m_s2 * std::cos(zeta);  // -g cos(zeta) normal to the base
   if (config.dim == Dimension::two_d)
     for (std::size_t i = 0; i < I.g.size(); ++i) I.g.y[i] = I.g.vy[i] = I.g.wx[i] = I.g.wz[i] = 0.0;
   I.derive();
@@ -733,6 +738,12 @@ void Engine::add_grain(std::int64_t id, double r, double x, double y, double z, 
 void Engine::enable_budget(bool on) {
   impl_->budget_on = on;
   impl_->need_forces = true;
+}
+
+std::vector<ContactRecord> Engine::contact_records() const {
+  std::vector<ContactRecord> all;
+  for (int t = 0; t < impl_->threads; ++t) all.insert(all.end(), impl_->records[t].begin(), impl_->records[t].end());
+  return all;
 }
 
 Budget Engine::budget() const {

@@ -99,6 +99,11 @@ std::vector<Key> scene_keys(Scene& s) {
   k.push_back(number("grains", "kn_n_m", &g.kn_n_m, 0.0, inf, true, "N/m"));
   k.push_back(number("grains", "E_pa", &g.E_pa, 0.0, inf, true, "Pa"));
   k.push_back(number("grains", "kt_over_kn", &g.kt_over_kn, 0.0, 10.0));
+  k.push_back(string("grains", "damping", [&g](const std::string& v, const std::string& where) {
+    if (v == "classic") g.damping = GrainParameters::Damping::classic;
+    else if (v == "exact_e") g.damping = GrainParameters::Damping::exact_e;
+    else throw InputError(fmt::format("{}: key 'grains.damping' = '{}': expected 'classic' or 'exact_e'", where, v));
+  }));
   k.push_back(number("base", "mu_b", &s.mu_b, 0.0, 10.0));
   k.push_back(number("walls", "mu_w", &s.mu_w, 0.0, 10.0));
   auto& i = s.init;
@@ -117,6 +122,7 @@ std::vector<Key> scene_keys(Scene& s) {
   k.push_back(integer("run", "threads", &r.threads, 1, 256));
   k.push_back(number("run", "skin_over_d", &r.skin_over_d, 0.0, 5.0, true));
   k.push_back(number("run", "max_dt_over_contact_time", &r.max_dt_over_contact_time, 0.0, 1.0, true));
+  k.push_back(number("run", "max_overlap_over_d", &r.max_overlap_over_d, 0.0, 1.0, true));
   auto& res = s.reservoir;
   k.push_back(number("reservoir", "width_m", &res.width_m, 0.0, inf, true, "m"));
   k.push_back(number("reservoir", "gate_opening_m", &res.gate_opening_m, 0.0, inf, true, "m"));
@@ -255,12 +261,35 @@ double normal_damping(double k_n, double m_eff, double e) {
   return 2.0 * std::sqrt(m_eff * k_n) * (-le) / std::sqrt(pi * pi + le * le);  // linear spring-dashpot, exact e
 }
 
+double clamped_restitution(double beta) {
+  if (beta <= 0) return 1.0;
+  if (beta >= 1) return 0.0;
+  // delta(t) = v0 exp(-beta t) sin(wd t)/wd (w0 = 1); force k delta + c delta' vanishes at wd t* = theta with
+  // cot(theta) = (beta - 1/(2 beta))/wd; the grains then separate at the speed delta'(t*).
+  const double wd = std::sqrt(1.0 - beta * beta);
+  const double theta = std::atan2(wd, beta - 0.5 / beta);
+  const double t = theta / wd;
+  return -std::exp(-beta * t) * (std::cos(theta) - beta / wd * std::sin(theta));
+}
+
+double damping_ratio(const GrainParameters& g) {
+  const double le = std::log(g.e);
+  const double classic = -le / std::sqrt(pi * pi + le * le);
+  if (g.damping == GrainParameters::Damping::classic || g.e >= 1.0) return classic;
+  double lo = 0.0, hi = 1.0;  // clamped_restitution decreases from 1 to 0 on (0, 1)
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (clamped_restitution(mid) > g.e ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 double binary_contact_time_s(const Scene& s) {
   const double r_min = 0.5 * s.grains.d_m * (1.0 - s.grains.size_spread);
   const double m = s.grains.rho_p * 4.0 / 3.0 * pi * r_min * r_min * r_min;
   const double m_eff = 0.5 * m;
   const double k = pair_normal_stiffness(s.grains, r_min, r_min);
-  const double c = normal_damping(k, m_eff, s.grains.e);
+  const double c = 2.0 * std::sqrt(m_eff * k) * damping_ratio(s.grains);
   const double w0sq = k / m_eff, gam = c / (2.0 * m_eff);
   return pi / std::sqrt(w0sq - gam * gam);
 }

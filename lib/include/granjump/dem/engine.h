@@ -31,6 +31,7 @@ struct EngineConfig {
   Dimension dim = Dimension::two_d;
   double dt_s = 3e-4;
   double slope_deg = 24.0;
+  double gravity_m_s2 = granjump::gravity_m_s2;  // [m/s^2] (tests set 0)
   bool periodic_x = true;
   double length_x_m = 4.0;   // period along x when periodic_x
   double width_y_m = 0.4;    // period along y (3-D)
@@ -55,6 +56,13 @@ struct Budget {
   double external_work_j = 0;    // cumulative: base/plate impulses (not conservative) are counted here
   double momentum_x = 0, momentum_z = 0;
   double total_j() const { return kinetic_j + rotational_j + potential_j + elastic_j + dissipated_j; }
+};
+
+// One contact of the last step (recorded only while the budget is enabled): normal force magnitude and
+// tangential force magnitude [N]; j = -1 for the base, -2 - p for plate p.
+struct ContactRecord {
+  std::int64_t id_i = 0, id_j = 0;
+  double fn_n = 0, ft_n = 0, mu = 0;
 };
 
 struct EngineStats {
@@ -92,6 +100,7 @@ class Engine {
   // Budget tracking (off by default: costs a little per contact).
   void enable_budget(bool on);
   Budget budget() const;
+  std::vector<ContactRecord> contact_records() const;
 
   class Impl;
 

@@ -5,12 +5,13 @@
 // Scene keys (SI units; see manuals/dem.md for every key, its default and its range):
 //   [scene]     kind = "periodic_chute" | "standing_jump", dim = "2d" | "3d", slope_deg, fidelity
 //   [chute]     length_m (periodic period along x, or back wall -> outlet), width_m (3-D periodic y)
-//   [grains]    d_m, size_spread, rho_p, mu, e, kn_n_m | E_pa, kt_over_kn
+//   [grains]    d_m, size_spread, rho_p, mu, e, kn_n_m | E_pa, kt_over_kn, damping
 //   [base]      mu_b
 //   [walls]     mu_w (reservoir back wall, reservoir gate, outlet gate)
 //   [init]      lattice_columns, lattice_rows, lattice_columns_y, lattice_spacing_m, lowest_row_z_m,
 //               jitter_m, velocity_sd_m_s, seed
-//   [run]       dt_s, settle_steps, steps, threads, skin_over_d, max_dt_over_contact_time
+//   [run]       dt_s, settle_steps, steps, threads, skin_over_d, max_dt_over_contact_time,
+//               max_overlap_over_d
 //   [reservoir] width_m, gate_opening_m (H), fill_height_m           (standing_jump)
 //   [outlet]    open_at_fraction, initial_opening_m, max_opening_m, gain_position_per_s,
 //               gain_velocity, controller_interval_s                   (standing_jump)
@@ -41,6 +42,10 @@ struct GrainParameters {
   double kn_n_m = 0.0;         // > 0: one normal stiffness for every pair [N/m]
   double E_pa = 1.0e6;         // used when kn_n_m == 0: k_n = E r_i r_j / (r_i + r_j) * 2 (= E d/2 equal grains)
   double kt_over_kn = 0.3;     // nu: k_t = nu k_n
+  // Dashpot: "classic" c_n = 2 sqrt(m_eff k_n)(-ln e)/sqrt(pi^2 + ln^2 e), exact for a law that may pull;
+  // with no attractive force the rebound is then higher than e (0.550 for e = 0.5, clamped_restitution).
+  // "exact_e": the damping ratio solved so that the clamped collision rebounds with exactly e.
+  enum class Damping { classic, exact_e } damping = Damping::classic;
 };
 
 struct InitialLattice {
@@ -61,6 +66,7 @@ struct RunParameters {
   int threads = 1;
   double skin_over_d = 0.3;    // Verlet skin / mean d
   double max_dt_over_contact_time = 0.1;  // refuse dt above this fraction of the binary contact time
+  double max_overlap_over_d = 0.05;       // stop (NumericalError) when an overlap exceeds this x mean d
 };
 
 struct Reservoir {
@@ -138,5 +144,11 @@ double pair_normal_stiffness(const GrainParameters& g, double r1_m, double r2_m)
 // Damping coefficient c_n [N s/m] so that a binary collision of effective mass m_eff rebounds with e:
 // c_n = 2 sqrt(m_eff k_n) (-ln e) / sqrt(pi^2 + ln^2 e).
 double normal_damping(double k_n, double m_eff_kg, double e);
+
+// Damping ratio beta = c_n / (2 sqrt(m_eff k_n)) used for grains g (classic or exact_e).
+double damping_ratio(const GrainParameters& g);
+// Restitution of a linear spring-dashpot collision of damping ratio beta when the normal force is not
+// allowed to pull (contact ends when k delta + c ddelta/dt = 0): analytic, from the damped oscillator.
+double clamped_restitution(double beta);
 
 }  // namespace granjump::dem
