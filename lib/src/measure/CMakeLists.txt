@@ -1,0 +1,12 @@
+# measure: the jump measurement of the paper's sec. 2.2 on particle snapshots (granjump's format,
+# bare CSV, LAMMPS dumps): coarse graining, profiles, filtfilt, jump limits, reports, plots.
+# Reads snapshots and writes reports; never runs a simulation and never sizes a dam.
+find_package(ZLIB REQUIRED)
+target_sources(granjump PRIVATE
+  snapshots.cpp
+  coarse_grain.cpp
+  signal.cpp
+  measure.cpp
+  report.cpp
+  plot.cpp)
+target_link_libraries(granjump PRIVATE ZLIB::ZLIB)

@@ -1,0 +1,409 @@
+// Readers of particle snapshots: granjump's snapshot directories, bare CSV directories and LAMMPS
+// `dump custom` files (through zlib, which reads plain and gzipped files alike).
+#include "granjump/measure/snapshots.h"
+
+#include <fmt/format.h>
+#include <glob.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string_view>
+#include <toml++/toml.h>
+
+#include "granjump/core/errors.h"
+
+namespace granjump::measure {
+
+namespace fs = std::filesystem;
+
+double SnapshotSet::mean_diameter_m() const {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto& s : snapshots)
+    for (const auto& g : s.grains) sum += 2 * g.r, ++n;
+  return n ? sum / static_cast<double>(n) : 0;
+}
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n'))
+    s.remove_suffix(1);
+  return s;
+}
+
+double parse_number(std::string_view field, const std::string& where) {
+  field = trim(field);
+  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+  if (ec != std::errc() || ptr != field.data() + field.size() || !std::isfinite(v))
+    throw InputError(fmt::format("{}: '{}' is not a finite number", where, field));
+  return v;
+}
+
+// Splits on `sep` (',' for CSV, or any run of blanks when sep == ' ').
+void split(std::string_view line, char sep, std::vector<std::string_view>& out) {
+  out.clear();
+  if (sep == ' ') {
+    std::size_t i = 0;
+    while (i < line.size()) {
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r' || line[i] == '\n')) ++i;
+      const std::size_t j = i;
+      while (i < line.size() && !(line[i] == ' ' || line[i] == '\t' || line[i] == '\r' || line[i] == '\n')) ++i;
+      if (i > j) out.push_back(line.substr(j, i - j));
+    }
+    return;
+  }
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= line.size(); ++i)
+    if (i == line.size() || line[i] == sep) out.push_back(line.substr(start, i - start)), start = i + 1;
+}
+
+// Grain member addressed by a column name of the chute-frame CSV.
+double Grain::*csv_member(std::string_view name) {
+  static const std::map<std::string_view, double Grain::*> members = {
+      {"r", &Grain::r},   {"x", &Grain::x},   {"y", &Grain::y},   {"z", &Grain::z},
+      {"vx", &Grain::vx}, {"vy", &Grain::vy}, {"vz", &Grain::vz}, {"wx", &Grain::wx},
+      {"wy", &Grain::wy}, {"wz", &Grain::wz}};
+  const auto it = members.find(name);
+  return it == members.end() ? nullptr : it->second;
+}
+
+void check_grain(const Grain& g, const std::string& where) {
+  if (!(g.r > 0)) throw InputError(fmt::format("{}: radius r = {} m: expected r > 0 m", where, g.r));
+}
+
+}  // namespace
+
+Snapshot read_snapshot_csv(const fs::path& file, Dimension& dim) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("snapshot {}: no such file or not readable", file.string()));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  Snapshot snap;
+  snap.source = file.string();
+  std::vector<std::string_view> fields;
+  std::vector<double Grain::*> columns;
+  std::size_t pos = 0, line_no = 0;
+  bool header_seen = false;
+  while (pos < text.size()) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    const std::string_view line = trim(std::string_view(text).substr(pos, eol - pos));
+    pos = eol + 1;
+    ++line_no;
+    if (line.empty() || line.front() == '#') continue;
+    split(line, ',', fields);
+    if (!header_seen) {
+      header_seen = true;
+      bool has_y = false, has_id = false;
+      for (auto f : fields) {
+        f = trim(f);
+        if (f == "id") {
+          has_id = true;
+          columns.push_back(nullptr);
+          continue;
+        }
+        double Grain::*m = csv_member(f);
+        if (!m)
+          throw InputError(fmt::format("snapshot {}: header column '{}' unknown; expected id,r,x,z,vx,vz,wy (2-D) "
+                                       "or id,r,x,y,z,vx,vy,vz,wx,wy,wz (3-D)",
+                                       file.string(), f));
+        if (f == "y") has_y = true;
+        columns.push_back(m);
+      }
+      const std::array<std::string_view, 6> required{"r", "x", "z", "vx", "vz", "wy"};
+      for (auto name : required)
+        if (std::find(columns.begin(), columns.end(), csv_member(name)) == columns.end())
+          throw InputError(fmt::format("snapshot {}: header lacks column '{}'", file.string(), name));
+      (void)has_id;
+      dim = has_y ? Dimension::three_d : Dimension::two_d;
+      continue;
+    }
+    if (fields.size() != columns.size())
+      throw InputError(fmt::format("snapshot {} line {}: {} fields, header has {}", file.string(), line_no,
+                                   fields.size(), columns.size()));
+    Grain g;
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (!columns[c]) continue;
+      g.*columns[c] = parse_number(fields[c], fmt::format("snapshot {} line {} column {}", file.string(), line_no, c + 1));
+    }
+    check_grain(g, fmt::format("snapshot {} line {}", file.string(), line_no));
+    snap.grains.push_back(g);
+  }
+  if (!header_seen) throw InputError(fmt::format("snapshot {}: empty file (no header)", file.string()));
+  return snap;
+}
+
+namespace {
+
+std::optional<double> toml_number(const toml::table& t, const char* key, const std::string& file) {
+  const toml::node* n = t.get(key);
+  if (!n) return std::nullopt;
+  if (auto v = n->value<double>()) {
+    if (!std::isfinite(*v)) throw InputError(fmt::format("{}: key '{}' = {} is not finite", file, key, *v));
+    return *v;
+  }
+  throw InputError(fmt::format("{}: key '{}' must be a number", file, key));
+}
+
+SnapshotSet read_manifest(const fs::path& dir) {
+  const fs::path manifest = dir / "snapshots.toml";
+  const std::string mf = manifest.string();
+  toml::table t;
+  try {
+    t = toml::parse_file(mf);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}: not valid TOML: {}", mf, e.description()));
+  }
+  SnapshotSet set;
+  set.source = dir.string();
+  set.source_kind = "granjump-snapshots-1";
+  const auto format = t["format"].value<std::string>();
+  if (!format || *format != "granjump-snapshots-1")
+    throw InputError(fmt::format("{}: key 'format' = '{}': expected \"granjump-snapshots-1\"", mf,
+                                 format ? *format : std::string("(missing)")));
+  const auto dim = t["dim"].value<std::string>();
+  if (!dim || (*dim != "2d" && *dim != "3d"))
+    throw InputError(
+        fmt::format("{}: key 'dim' = '{}': expected \"2d\" or \"3d\"", mf, dim ? *dim : std::string("(missing)")));
+  set.dim = *dim == "2d" ? Dimension::two_d : Dimension::three_d;
+  set.slope_deg = toml_number(t, "slope_deg", mf);
+  set.d_m = toml_number(t, "d_m", mf);
+  set.rho_p_kg_m3 = toml_number(t, "rho_p", mf);
+  set.width_m = toml_number(t, "width_m", mf);
+  set.chute_length_m = toml_number(t, "chute_length_m", mf);
+  set.ignore_x_below_m = toml_number(t, "ignore_x_below_m", mf);
+  const toml::array* list = t["snapshot"].as_array();
+  if (!list || list->empty()) throw InputError(fmt::format("{}: no [[snapshot]] entries", mf));
+  for (const auto& node : *list) {
+    const toml::table* entry = node.as_table();
+    if (!entry) throw InputError(fmt::format("{}: [[snapshot]] entries must be tables", mf));
+    const auto file = (*entry)["file"].value<std::string>();
+    if (!file) throw InputError(fmt::format("{}: a [[snapshot]] entry lacks 'file'", mf));
+    Dimension file_dim = set.dim;
+    Snapshot s = read_snapshot_csv(dir / *file, file_dim);
+    if (file_dim != set.dim)
+      throw InputError(fmt::format("{}: header is {} but {} says dim = \"{}\"", (dir / *file).string(),
+                                   to_string(file_dim), mf, *dim));
+    s.time_s = toml_number(*entry, "time_s", mf).value_or(static_cast<double>(set.snapshots.size()));
+    set.snapshots.push_back(std::move(s));
+  }
+  return set;
+}
+
+}  // namespace
+
+SnapshotSet read_snapshot_directory(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw InputError(fmt::format("--snapshots {}: no such directory", dir.string()));
+  if (fs::exists(dir / "snapshots.toml")) return read_manifest(dir);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".csv") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  if (files.empty())
+    throw InputError(fmt::format("--snapshots {}: neither snapshots.toml nor any *.csv file there", dir.string()));
+  SnapshotSet set;
+  set.source = dir.string();
+  set.source_kind = "csv directory";
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    Dimension d = Dimension::two_d;
+    Snapshot s = read_snapshot_csv(files[i], d);
+    if (i == 0) set.dim = d;
+    else if (d != set.dim)
+      throw InputError(fmt::format("snapshot {}: {} header, but {} is {}", files[i].string(), to_string(d),
+                                   files[0].string(), to_string(set.dim)));
+    s.time_s = static_cast<double>(i);
+    set.snapshots.push_back(std::move(s));
+  }
+  return set;
+}
+
+// ---------------------------------------------------------------------------------------------
+// LAMMPS dump custom
+
+namespace {
+
+struct GzFile {
+  gzFile f = nullptr;
+  explicit GzFile(const std::string& path) : f(gzopen(path.c_str(), "rb")) {}
+  ~GzFile() {
+    if (f) gzclose(f);
+  }
+  GzFile(const GzFile&) = delete;
+  GzFile& operator=(const GzFile&) = delete;
+  // Next line without its newline; false at end of file. Handles lines of any length.
+  bool getline(std::string& line) {
+    line.clear();
+    char buf[8192];
+    while (gzgets(f, buf, sizeof buf)) {
+      line += buf;
+      if (!line.empty() && line.back() == '\n') {
+        line.pop_back();
+        return true;
+      }
+    }
+    return !line.empty();
+  }
+};
+
+struct LammpsFrame {
+  long long step = 0;
+  std::string source;
+  std::array<std::array<double, 2>, 3> box{};
+  std::vector<std::array<double, 10>> atoms;  // radius x y z vx vy vz omegax omegay omegaz (LAMMPS axes)
+};
+
+void read_lammps_file(const std::string& path, std::vector<LammpsFrame>& frames) {
+  GzFile file(path);
+  if (!file.f) throw InputError(fmt::format("--lammps-dump {}: cannot open", path));
+  std::string line;
+  std::vector<std::string_view> fields;
+  std::size_t line_no = 0;
+  auto next = [&](const char* what) {
+    if (!file.getline(line))
+      throw InputError(fmt::format("LAMMPS dump {} line {}: file ends where {} was expected", path, line_no + 1, what));
+    ++line_no;
+  };
+  static const std::array<std::string_view, 10> names{"radius", "x",  "y",      "z",      "vx",
+                                                       "vy",     "vz", "omegax", "omegay", "omegaz"};
+  while (file.getline(line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    if (trim(line) != "ITEM: TIMESTEP")
+      throw InputError(fmt::format("LAMMPS dump {} line {}: expected 'ITEM: TIMESTEP', found '{}'", path, line_no,
+                                   trim(line)));
+    LammpsFrame fr;
+    fr.source = path;
+    next("the timestep");
+    fr.step = static_cast<long long>(parse_number(line, fmt::format("LAMMPS dump {} line {}", path, line_no)));
+    next("ITEM: NUMBER OF ATOMS");
+    if (trim(line) != "ITEM: NUMBER OF ATOMS")
+      throw InputError(fmt::format("LAMMPS dump {} line {}: expected 'ITEM: NUMBER OF ATOMS'", path, line_no));
+    next("the number of atoms");
+    const double n_atoms = parse_number(line, fmt::format("LAMMPS dump {} line {}", path, line_no));
+    next("ITEM: BOX BOUNDS");
+    if (trim(line).rfind("ITEM: BOX BOUNDS", 0) != 0)
+      throw InputError(fmt::format("LAMMPS dump {} line {}: expected 'ITEM: BOX BOUNDS'", path, line_no));
+    for (int a = 0; a < 3; ++a) {
+      next("a box bound");
+      split(line, ' ', fields);
+      if (fields.size() < 2)
+        throw InputError(fmt::format("LAMMPS dump {} line {}: expected 'lo hi'", path, line_no));
+      for (int k = 0; k < 2; ++k)
+        fr.box[a][k] = parse_number(fields[k], fmt::format("LAMMPS dump {} line {}", path, line_no));
+    }
+    next("ITEM: ATOMS");
+    split(line, ' ', fields);
+    if (fields.size() < 3 || fields[0] != "ITEM:" || fields[1] != "ATOMS")
+      throw InputError(fmt::format("LAMMPS dump {} line {}: expected 'ITEM: ATOMS <columns>'", path, line_no));
+    std::array<int, 10> column{};
+    column.fill(-1);
+    for (std::size_t c = 2; c < fields.size(); ++c)
+      for (std::size_t k = 0; k < names.size(); ++k)
+        if (fields[c] == names[k]) column[k] = static_cast<int>(c - 2);
+    for (std::size_t k = 0; k < 7; ++k)
+      if (column[k] < 0)
+        throw InputError(fmt::format("LAMMPS dump {} line {}: ITEM: ATOMS lacks column '{}' (need radius x y z vx vy "
+                                     "vz; dump custom ... id radius x y z vx vy vz omegax omegay omegaz)",
+                                     path, line_no, names[k]));
+    const std::size_t ncol = fields.size() - 2;
+    fr.atoms.resize(static_cast<std::size_t>(n_atoms));
+    for (auto& atom : fr.atoms) {
+      next("an atom line");
+      split(line, ' ', fields);
+      if (fields.size() != ncol)
+        throw InputError(fmt::format("LAMMPS dump {} line {}: {} columns, ITEM: ATOMS names {}", path, line_no,
+                                     fields.size(), ncol));
+      for (std::size_t k = 0; k < names.size(); ++k)
+        atom[k] = column[k] < 0 ? 0.0
+                                : parse_number(fields[static_cast<std::size_t>(column[k])],
+                                               fmt::format("LAMMPS dump {} line {}", path, line_no));
+    }
+    frames.push_back(std::move(fr));
+  }
+  if (gzeof(file.f) == 0) {
+    int err = 0;
+    const char* msg = gzerror(file.f, &err);
+    if (err != Z_OK && err != Z_STREAM_END) throw InputError(fmt::format("LAMMPS dump {}: read error: {}", path, msg));
+  }
+}
+
+}  // namespace
+
+SnapshotSet read_lammps_dumps(const std::string& pattern, const LammpsReadOptions& options) {
+  glob_t g{};
+  const int rc = glob(pattern.c_str(), 0, nullptr, &g);
+  std::vector<std::string> paths;
+  if (rc == 0)
+    for (std::size_t i = 0; i < g.gl_pathc; ++i) paths.emplace_back(g.gl_pathv[i]);
+  globfree(&g);
+  if (paths.empty()) throw InputError(fmt::format("--lammps-dump '{}': no file matches", pattern));
+  std::vector<LammpsFrame> frames;
+  for (const auto& p : paths) read_lammps_file(p, frames);
+  if (frames.empty()) throw InputError(fmt::format("--lammps-dump '{}': no frames in the matching files", pattern));
+  std::stable_sort(frames.begin(), frames.end(), [](const auto& a, const auto& b) { return a.step < b.step; });
+
+  Dimension dim = Dimension::two_d;
+  if (options.dim) {
+    dim = *options.dim;
+  } else {
+    bool planar = true;
+    for (const auto& fr : frames)
+      for (const auto& a : fr.atoms)
+        if (a[3] != 0 || a[6] != 0) planar = false;
+    dim = planar ? Dimension::two_d : Dimension::three_d;
+  }
+  LammpsNormalAxis normal = options.normal_axis;
+  if (normal == LammpsNormalAxis::automatic)
+    normal = dim == Dimension::two_d ? LammpsNormalAxis::y : LammpsNormalAxis::z;
+
+  SnapshotSet set;
+  set.source = pattern;
+  set.source_kind = "lammps dump";
+  set.dim = dim;
+  if (dim == Dimension::three_d) {
+    const auto& box = frames.front().box[normal == LammpsNormalAxis::z ? 1 : 2];
+    set.width_m = box[1] - box[0];
+  }
+  for (const auto& fr : frames) {
+    Snapshot s;
+    s.source = fmt::format("{} (step {})", fr.source, fr.step);
+    s.time_s = options.timestep_s > 0 ? static_cast<double>(fr.step) * options.timestep_s
+                                      : static_cast<double>(fr.step);
+    s.grains.reserve(fr.atoms.size());
+    for (const auto& a : fr.atoms) {
+      Grain gr;
+      gr.r = a[0];
+      gr.x = a[1];
+      gr.vx = a[4];
+      gr.wx = a[7];
+      if (normal == LammpsNormalAxis::y) {
+        // (x, y, z)_lammps -> (x, -z, y)_chute: a rotation about x, so angular velocities map alike.
+        gr.z = a[2] - options.base_m, gr.y = -a[3];
+        gr.vz = a[5], gr.vy = -a[6];
+        gr.wz = a[8], gr.wy = -a[9];
+      } else {
+        gr.y = a[2], gr.z = a[3] - options.base_m;
+        gr.vy = a[5], gr.vz = a[6];
+        gr.wy = a[8], gr.wz = a[9];
+      }
+      check_grain(gr, s.source);
+      s.grains.push_back(gr);
+    }
+    set.snapshots.push_back(std::move(s));
+  }
+  return set;
+}
+
+}  // namespace granjump::measure
