@@ -36,3 +36,16 @@ granjump_cli_test(size_missing_field 2 "missing input 'u'" size --h 1 --phi 0.5 
 granjump_cli_test(size_bad_dim 2 "dim \\(--dim\\) = '4d'" size --case ${EX}/catching-dam.toml --dim 4d)
 granjump_cli_test(size_unknown_set 2 "no such coefficient set" size --case ${EX}/catching-dam.toml --coefficients nope)
 granjump_cli_test(size_no_subcommand 2 "subcommand" )
+# granjump measure on the committed synthetic jump (examples/snapshots/make_synthetic_jump.py).
+set(SNAP ${EX}/snapshots/synthetic-jump-2d)
+granjump_cli_test(measure_text 0 "length L +1\\.2288 m" measure --snapshots ${SNAP})
+granjump_cli_test(measure_json 0 "\"length_m\": 1\\.228" measure --snapshots ${SNAP} --format json)
+granjump_cli_test(measure_lammps_gz 0 "length L +1\\.2288 m" measure --lammps-dump ${SNAP}-lammps/dump.*
+  --slope-deg 24 --d 0.04 --ignore-x-below 0.5)
+granjump_cli_test(measure_plot 0 "plot: .*jump_profiles\\.png" measure --snapshots ${SNAP}
+  --plot ${CMAKE_CURRENT_BINARY_DIR}/measure-plot)
+granjump_cli_test(measure_no_source 2 "give --snapshots DIR or --lammps-dump" measure)
+granjump_cli_test(measure_missing_dir 2 "no such directory" measure --snapshots ${EX}/does-not-exist)
+granjump_cli_test(measure_bad_cutoff 2 "cutoff \\(--cutoff\\) = 1\\.5: out of range" measure --snapshots ${SNAP} --cutoff 1.5)
+granjump_cli_test(measure_no_jump 3 "no jump in \\[0\\.5, 1\\.2\\] m" measure --snapshots ${SNAP} --x-max 1.2)
+granjump_cli_test(measure_lammps_no_match 2 "no file matches" measure --lammps-dump ${EX}/does-not-exist/dump.*)
