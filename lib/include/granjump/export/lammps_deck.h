@@ -1,0 +1,69 @@
+// export/lammps_deck: a granjump DEM scene written as a LAMMPS input deck (issue 7), so that a case too big
+// for the embedded engine runs on a cluster under MPI with the same grains and the same contact law.
+// Owns: the LAMMPS text (entry script in.lammps, data file with the initial grains), the mapping of
+// granjump's contact law onto LAMMPS's granular styles, the batch of decks for a validation index.
+// Must not run anything (no LAMMPS, no DEM): it only writes text. See manuals/scaling-out.md.
+//
+// Axes: LAMMPS 2-D lives in its x-y plane, so a 2-D deck has LAMMPS (x, y) = chute (x, z) and
+// LAMMPS omega_z = -(chute omega_y) (right-handed); a 3-D deck has the chute's axes.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "granjump/dem/grains.h"
+#include "granjump/dem/scene.h"
+
+namespace granjump::peer {
+
+// Damping ratio [-] of a linear spring-dashpot whose binary collision rebounds with e (no clipping):
+// zeta = -ln e / sqrt(pi^2 + ln^2 e), i.e. c_n = 2 zeta sqrt(m_eff k_n) (granjump's normal_damping).
+double damping_ratio_for_restitution(double e);
+
+// LAMMPS `damping tsuji` coefficient: eta_n = alpha(e_in) sqrt(m_eff k_n), with Tsuji's polynomial
+// alpha(e) = 1.2728 - 4.2783 e + 11.087 e^2 - 22.348 e^3 + 27.467 e^4 - 18.022 e^5 + 4.8218 e^6.
+double tsuji_alpha(double e_in);
+
+// The restitution to hand to LAMMPS's `hooke ... damping tsuji` so that its dashpot is exactly granjump's
+// for every pair mass: alpha(e_in) = 2 zeta(e). Throws InputError when e is below what tsuji can reach
+// (about 0.075); e >= 0.9999 gives 1 (alpha(1) = 3e-4: practically undamped).
+double tsuji_input_for_restitution(double e);
+
+struct LammpsDeckOptions {
+  std::string data_file = "grains.data";   // written beside in.lammps
+  int stiffness_types = 8;                 // E-mode scenes: atom types binning the radius (k_n per pair)
+  long thermo_every_steps = 1000;
+  long dump_every_steps = 0;               // periodic_chute: 0 = dumps after settling and at the end
+};
+
+struct LammpsDeck {
+  std::string input;                       // in.lammps
+  std::string data;                        // the data file's text
+  std::string data_file;                   // its name
+  std::size_t grains = 0;
+  int atom_types = 1;
+  double max_stiffness_error = 0;          // largest |k_n(LAMMPS)/k_n(granjump) - 1| over the grain pairs
+  std::vector<std::string> differences;    // from granjump's engine, also in the deck's header comment
+  long total_steps = 0;
+  double end_time_s = 0;                   // simulated time at the end of the deck [s]
+};
+
+// The deck for a scene starting from `grains` (normally dem::initial_grains(scene)). periodic_chute
+// scenes (2-D and 3-D) are complete; standing_jump scenes get the reservoir, gates, refill and outlet
+// removal described in manuals/scaling-out.md. Throws InputError for what LAMMPS cannot express.
+LammpsDeck make_lammps_deck(const dem::Scene& scene, const dem::GrainState& grains,
+                            const LammpsDeckOptions& options = {});
+
+// Write DIR/in.lammps and DIR/<data_file> atomically (DIR is created). Returns the paths written.
+std::vector<std::filesystem::path> write_lammps_deck(const LammpsDeck& deck, const std::filesystem::path& dir);
+
+// The deck's result line `GRANJUMP_PEER key=value ...` (the last one in `text`, e.g. LAMMPS's screen output),
+// parsed. Throws InputError naming `source` when the line or one of its numbers is missing.
+struct PeerResult {
+  double time_s = 0, mean_velocity_m_s = 0, mean_height_m = 0;
+  long atoms = 0;
+};
+PeerResult parse_peer_result(const std::string& text, const std::string& source);
+
+}  // namespace granjump::peer
