@@ -3,4 +3,5 @@
 target_sources(granjump PRIVATE
   results_table.cpp
   calibration.cpp
-  paper_facts.cpp)
+  paper_facts.cpp
+  case_set.cpp)

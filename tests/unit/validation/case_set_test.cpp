@@ -1,0 +1,89 @@
+#include "granjump/validation/case_set.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "granjump/core/errors.h"
+
+using namespace granjump;
+
+// The shipped case set meets issue 6, item 1, and follows the rules its header states.
+TEST(CaseSet, ShippedIndexSpansThePapersSpace) {
+  const auto cases = read_case_index(default_case_index());
+  int n2 = 0, n3 = 0;
+  std::set<double> H, d;
+  double mu_b_min = 1, mu_b_max = 0;
+  std::map<std::pair<Dimension, ExpectedRegime>, int> regimes;
+  std::map<std::tuple<Dimension, double, double, double, double>, std::set<double>> mu_b_groups;
+  for (const auto& c : cases) {
+    (c.dim == Dimension::two_d ? n2 : n3)++;
+    H.insert(c.H_over_d), d.insert(c.d_m);
+    mu_b_min = std::min(mu_b_min, c.mu_b), mu_b_max = std::max(mu_b_max, c.mu_b);
+    EXPECT_LE(c.mu_b / c.mu, 1.0) << c.name;
+    EXPECT_GT(c.driving_excess(), 0) << c.name << ": mu_b >= tan(zeta), the flow would stop";
+    EXPECT_EQ(c.expected_regime, regime_by_parameters(c.driving_excess())) << c.name;
+    ++regimes[{c.dim, c.expected_regime}];
+    mu_b_groups[{c.dim, c.slope_deg, c.mu, c.H_over_d, c.d_m}].insert(c.mu_b);
+    EXPECT_FALSE(c.why.empty());
+  }
+  EXPECT_GE(n2, 12);
+  EXPECT_GE(n3, 4);
+  EXPECT_EQ(H, (std::set<double>{10, 15, 20}));
+  EXPECT_GE(d.size(), 2u);
+  EXPECT_LE(mu_b_min, 0.1);  // plug-like end
+  EXPECT_GE(mu_b_max, 0.5);  // sheared end
+  for (Dimension dim : {Dimension::two_d, Dimension::three_d}) {
+    EXPECT_GE(regimes[std::make_pair(dim, ExpectedRegime::near_critical)], 1) << to_string(dim);
+    EXPECT_GE(regimes[std::make_pair(dim, ExpectedRegime::steep)], 1) << to_string(dim);
+    int long_groups = 0;
+    for (const auto& [key, values] : mu_b_groups)
+      if (std::get<0>(key) == dim && values.size() >= 3) ++long_groups;
+    EXPECT_GE(long_groups, 1) << "no mu_b series of 3 or more in " << to_string(dim);
+  }
+  EXPECT_GE(regimes[std::make_pair(Dimension::two_d, ExpectedRegime::near_critical)], 2);
+  EXPECT_GE(regimes[std::make_pair(Dimension::two_d, ExpectedRegime::steep)], 2);
+}
+
+TEST(CaseSet, RegimeRuleByHand) {
+  // tan(24 deg) = 0.4452: mu_b 0.40 leaves 0.045 (near-critical), 0.05 leaves 0.395 (moderate).
+  EXPECT_EQ(regime_by_parameters(std::tan(24 * M_PI / 180) - 0.40), ExpectedRegime::near_critical);
+  EXPECT_EQ(regime_by_parameters(std::tan(24 * M_PI / 180) - 0.05), ExpectedRegime::moderate);
+  EXPECT_EQ(regime_by_parameters(std::tan(35 * M_PI / 180) - 0.05), ExpectedRegime::steep);  // 0.650
+}
+
+TEST(CaseSet, RejectsCasesOutsideThePapersRanges) {
+  const auto p = std::filesystem::temp_directory_path() / "gj_index.toml";
+  const std::string head = "format = \"granjump-validation-index-1\"\n";
+  const std::string good = "[[case]]\nname='a'\ndim='2d'\nslope_deg=24.0\nmu_b=0.24\nmu=0.54\nH_over_d=10\n"
+                           "d_m=0.04\nexpected_regime='moderate'\nwhy='x'\n";
+  auto error = [&](const std::string& text) {
+    std::ofstream(p) << text;
+    try {
+      read_case_index(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error(head + good), "");
+  EXPECT_NE(error(head + good + good).find("case name 'a' appears twice"), std::string::npos);
+  std::string bad = good;
+  bad.replace(bad.find("mu=0.54"), 7, "mu=0.20");
+  EXPECT_NE(error(head + bad).find("key 'mu' = 0.2: out of range"), std::string::npos);
+  bad = good;
+  bad.replace(bad.find("mu_b=0.24"), 9, "mu_b=0.60");
+  EXPECT_NE(error(head + bad).find("mu_b/mu = 1.11"), std::string::npos);
+  bad = good;
+  bad.replace(bad.find("H_over_d=10"), 11, "H_over_d=12");
+  EXPECT_NE(error(head + bad).find("expected 10, 15 or 20"), std::string::npos);
+  bad = good;
+  bad.replace(bad.find("why='x'\n"), 8, "");
+  EXPECT_NE(error(head + bad).find("key 'why' is missing"), std::string::npos);
+  EXPECT_NE(error(good).find("key 'format'"), std::string::npos);
+}
