@@ -8,3 +8,4 @@ function(granjump_benchmark name)
 endfunction()
 
 granjump_benchmark(bench_chain chain_benchmark.cpp)
+granjump_benchmark(bench_measure measure_benchmark.cpp)
