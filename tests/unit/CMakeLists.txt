@@ -2,6 +2,8 @@
 granjump_unit_test(core_test core/flow_test.cpp core/scaling_law_test.cpp core/jump_balance_test.cpp
   core/coefficients_test.cpp)
 granjump_unit_test(design_test design/dam_test.cpp design/case_file_test.cpp)
+granjump_unit_test(uncertainty_test uncertainty/distribution_test.cpp uncertainty/statistics_test.cpp
+  uncertainty/sampling_test.cpp uncertainty/sweep_test.cpp)
 granjump_unit_test(dem_test dem/engine_test.cpp dem/scene_test.cpp)
 granjump_unit_test(validation_test validation/results_table_test.cpp validation/calibration_test.cpp
   validation/paper_facts_test.cpp validation/case_set_test.cpp)

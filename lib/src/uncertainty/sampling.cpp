@@ -167,6 +167,23 @@ void UnitSampler::fill(std::size_t g, double* u) const {
   }
 }
 
+namespace {
+
+// Sorts n values in (0, 1) into `out`: bucket k = floor(u n), then insertion sort inside the buckets
+// (about one value each for these near-uniform columns: linear time instead of n log n).
+void sort_unit_values(const double* u, std::size_t n, std::vector<double>& out, std::vector<std::uint32_t>& start) {
+  std::fill(start.begin(), start.end(), 0u);
+  auto bucket = [n](double v) { return std::min(n - 1, static_cast<std::size_t>(v * static_cast<double>(n))); };
+  for (std::size_t i = 0; i < n; ++i) ++start[bucket(u[i]) + 1];
+  for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) out[fill[bucket(u[i])]++] = u[i];
+  for (std::size_t k = 0; k < n; ++k)
+    std::sort(out.begin() + start[k], out.begin() + start[k + 1]);
+}
+
+}  // namespace
+
 void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols,
                   const Eigen::MatrixXd& score_correlation, std::uint64_t seed, std::size_t group) {
   const std::size_t m = cols.size();
@@ -174,15 +191,18 @@ void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols
   if (n < m + 2)
     throw InputError(fmt::format("rank correlation of {} inputs needs groups of at least {} samples, got {}", m, m + 2, n));
   Rng rng = make_rng(group_seed(seed, stream_iman_conover, group));
-  // van der Waerden scores Phi^-1(i/(n+1)), randomly permuted per column.
+  // van der Waerden scores Phi^-1(i/(n+1)); column c holds score rank_c[i] in row i, rank_c a random permutation.
   std::vector<double> scores(n);
   for (std::size_t i = 0; i < n; ++i) scores[i] = gsl_cdf_ugaussian_Pinv((i + 1.0) / (n + 1.0));
   Eigen::MatrixXd S(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
-  std::vector<double> col(n);
+  std::vector<std::uint32_t> rank0(n);
+  std::iota(rank0.begin(), rank0.end(), 0u);
+  std::vector<std::uint32_t> rank(n);
   for (std::size_t c = 0; c < m; ++c) {
-    col = scores;
-    gsl_ran_shuffle(rng.get(), col.data(), n, sizeof(double));
-    for (std::size_t i = 0; i < n; ++i) S(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = col[i];
+    std::iota(rank.begin(), rank.end(), 0u);
+    gsl_ran_shuffle(rng.get(), rank.data(), n, sizeof(std::uint32_t));
+    if (c == 0) rank0 = rank;
+    for (std::size_t i = 0; i < n; ++i) S(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = scores[rank[i]];
   }
   // Sample correlation E of the scores, E = P P^T; target C = Q Q^T; T = S (Q P^-1)^T has correlation C.
   const Eigen::RowVectorXd mean = S.colwise().mean();
@@ -194,20 +214,26 @@ void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols
   if (p_llt.info() != Eigen::Success || q_llt.info() != Eigen::Success)
     throw InputError("rank correlation matrix is not positive definite");
   const Eigen::MatrixXd P = p_llt.matrixL(), Q = q_llt.matrixL();
-  const Eigen::MatrixXd M = P.triangularView<Eigen::Lower>().solve<Eigen::OnTheRight>(Q);  // Q P^-1
+  const Eigen::MatrixXd M = P.triangularView<Eigen::Lower>().solve<Eigen::OnTheRight>(Q);  // Q P^-1, lower
   const Eigen::MatrixXd T = S * M.transpose();
-  // Rearrange each column's values into the rank order of T's column.
-  std::vector<std::size_t> order(n);
+  // Rearrange each column's values into the rank order of T's column. M is lower triangular with
+  // M00 > 0, so T's first column is a multiple of S's: its order is the inverse of rank0, no sort needed.
+  std::vector<std::uint32_t> order(n);
+  std::vector<std::pair<double, std::uint32_t>> keyed(n);
+  std::vector<double> sorted(n);
+  std::vector<std::uint32_t> bucket_start(n + 1);
   for (std::size_t c = 0; c < m; ++c) {
     double* uc = u + cols[c] * n;
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    const auto cc = static_cast<Eigen::Index>(c);
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return T(static_cast<Eigen::Index>(a), cc) < T(static_cast<Eigen::Index>(b), cc);
-    });
-    col.assign(uc, uc + n);
-    std::sort(col.begin(), col.end());
-    for (std::size_t k = 0; k < n; ++k) uc[order[k]] = col[k];
+    if (c == 0) {
+      for (std::size_t i = 0; i < n; ++i) order[rank0[i]] = static_cast<std::uint32_t>(i);
+    } else {
+      const auto cc = static_cast<Eigen::Index>(c);
+      for (std::size_t i = 0; i < n; ++i) keyed[i] = {T(static_cast<Eigen::Index>(i), cc), static_cast<std::uint32_t>(i)};
+      std::sort(keyed.begin(), keyed.end());
+      for (std::size_t k = 0; k < n; ++k) order[k] = keyed[k].second;
+    }
+    sort_unit_values(uc, n, sorted, bucket_start);
+    for (std::size_t k = 0; k < n; ++k) uc[order[k]] = sorted[k];
   }
 }
 

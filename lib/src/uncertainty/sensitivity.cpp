@@ -32,7 +32,7 @@ Indices estimate(const std::vector<double>& fa, const std::vector<double>& fb,
     long double first = 0, total = 0;
     for (std::size_t r : rows) {
       const double diff = fab[i][r] - fa[r];
-      first += fb[r] * diff;
+      first += (fb[r] - m) * diff;  // centred f(B): same expectation, far smaller variance
       total += diff * diff;
     }
     out.first[i] = static_cast<double>(first / n) / variance;

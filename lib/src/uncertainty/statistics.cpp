@@ -70,12 +70,28 @@ std::pair<std::size_t, std::size_t> order_statistic_interval(std::size_t n, doub
   return {l - 1, u - 1};
 }
 
+namespace {
+
+// x with I_x(a, b) = target, by bisection on GSL's regularised incomplete beta (gsl_cdf_beta_P, monotone
+// in x); gsl_cdf_beta_Pinv fails to converge for the large parameters of n ~ 10^6 samples.
+double beta_quantile(double target, double a, double b) {
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(hi, 1e-300); ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (gsl_cdf_beta_P(mid, a, b) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+// Clopper & Pearson (1934): the beta quantiles Beta(a/2; k, n - k + 1) and Beta(1 - a/2; k + 1, n - k).
 Interval clopper_pearson(std::size_t k, std::size_t n, double confidence) {
   const double a = 1.0 - confidence;
   Interval iv;
   const auto kd = static_cast<double>(k), nd = static_cast<double>(n);
-  iv.lo = k == 0 ? 0.0 : gsl_cdf_beta_Pinv(0.5 * a, kd, nd - kd + 1);
-  iv.hi = k == n ? 1.0 : gsl_cdf_beta_Pinv(1.0 - 0.5 * a, kd + 1, nd - kd);
+  iv.lo = k == 0 ? 0.0 : beta_quantile(0.5 * a, kd, nd - kd + 1);
+  iv.hi = k == n ? 1.0 : beta_quantile(1.0 - 0.5 * a, kd + 1, nd - kd);
   return iv;
 }
 
@@ -91,7 +107,7 @@ Interval replicate_interval(const std::vector<double>& estimates, double centre,
 
 std::pair<double, double> mean_and_sd(const double* x, std::size_t n) {
   if (n == 0) return {0, 0};
-  // Two passes, blocks of partial sums (accurate for 10^8 values).
+  // Two passes, sums in long double (accurate for 10^8 values).
   long double s = 0;
   for (std::size_t i = 0; i < n; ++i) s += x[i];
   const double m = static_cast<double>(s / static_cast<long double>(n));

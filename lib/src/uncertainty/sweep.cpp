@@ -70,8 +70,8 @@ OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings&
       ranks.push_back(l), ranks.push_back(u);
     }
   }
-  ranks.push_back(quantile_rank(n, 0.001));
-  ranks.push_back(quantile_rank(n, 0.999));
+  const bool levels = out == SweepOutput::required_height_m;  // the exceedance curve's range
+  if (levels) ranks.push_back(quantile_rank(n, 0.001)), ranks.push_back(quantile_rank(n, 0.999));
   const std::vector<double> os = select_order_statistics(v, ranks);
   std::size_t k = 0;
   for (double p : s.quantiles) {
@@ -80,7 +80,7 @@ OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings&
     if (!replicated(s)) q.interval = {os[k], os[k + 1]}, k += 2;
     r.quantiles.push_back(q);
   }
-  w.level_lo = os[k], w.level_hi = os[k + 1];
+  if (levels) w.level_lo = os[k], w.level_hi = os[k + 1];
   if (!replicated(s)) {
     const double half = n > 1 ? gsl_cdf_tdist_Pinv(0.5 + 0.5 * s.confidence, static_cast<double>(n - 1)) * sd /
                                     std::sqrt(static_cast<double>(n))

@@ -1,6 +1,7 @@
 // Variance-based (Sobol) sensitivity indices of one model output to each independent input, from the
 // Saltelli design: matrices A, B (N rows) and A_B^(i) (A with column i from B), N (d + 2) runs.
-//   first order  S_i  = mean(f(B) (f(A_B^i) - f(A))) / V       (Saltelli et al. 2010, table 2 (b))
+//   first order  S_i  = mean(f(B) (f(A_B^i) - f(A))) / V       (Saltelli et al. 2010, table 2 (b)),
+//                       with f(B) centred on the mean of f over A and B (E[f(A_B^i) - f(A)] = 0)
 //   total        ST_i = mean((f(A) - f(A_B^i))^2) / (2 V)      (Jansen 1999; Saltelli 2010, table 2 (f))
 // V is the variance of f over A and B. Intervals: bootstrap over rows (percentile). Rows where any of
 // the d + 2 runs is invalid (status != 0) are dropped and counted. Inputs are taken as independent.

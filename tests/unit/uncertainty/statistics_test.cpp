@@ -1,0 +1,67 @@
+#include "granjump/uncertainty/statistics.h"
+
+#include <gsl/gsl_cdf.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+using namespace granjump;
+
+TEST(Statistics, SelectionMatchesAFullSort) {
+  std::mt19937_64 g(7);
+  std::normal_distribution<double> nd;
+  std::vector<double> v(10001);
+  for (auto& x : v) x = nd(g);
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const std::vector<std::size_t> ranks{9999, 0, 5000, 500, 5000, 10000, 1};
+  const auto got = select_order_statistics(v, ranks);
+  for (std::size_t i = 0; i < ranks.size(); ++i) EXPECT_EQ(got[i], sorted[ranks[i]]);
+}
+
+TEST(Statistics, QuantileRankIsTheInverseEmpiricalCdf) {
+  EXPECT_EQ(quantile_rank(100, 0.95), 94u);  // X_(95), 1-based
+  EXPECT_EQ(quantile_rank(100, 0.951), 95u);
+  EXPECT_EQ(quantile_rank(10, 1e-9), 0u);
+}
+
+TEST(Statistics, OrderStatisticIntervalIsTheTightestBinomialOne) {
+  // n = 100, median, 95 %: the textbook ranks are X_(40) and X_(61) (1-based).
+  const auto [l, u] = order_statistic_interval(100, 0.5, 0.95);
+  EXPECT_EQ(l, 39u);
+  EXPECT_EQ(u, 60u);
+  // Coverage P(l <= B < u) >= 0.95 with B ~ Bin(n, p), for 1-based l, u.
+  for (double p : {0.05, 0.5, 0.95, 0.99}) {
+    const unsigned n = 2000;
+    const auto [lo, hi] = order_statistic_interval(n, p, 0.95);
+    const double below = lo == 0 ? 0.0 : gsl_cdf_binomial_P(static_cast<unsigned>(lo), p, n);  // P(B <= l - 1)
+    const double above = 1.0 - gsl_cdf_binomial_P(static_cast<unsigned>(hi), p, n);            // P(B >= u)
+    EXPECT_LE(below, 0.025) << p;
+    EXPECT_LE(above, 0.025) << p;
+    EXPECT_GT(gsl_cdf_binomial_P(static_cast<unsigned>(lo + 1), p, n), 0.025) << p;  // one rank up would fail
+  }
+}
+
+TEST(Statistics, ClopperPearsonLimits) {
+  // k = 0: upper = 1 - (a/2)^(1/n); k = n: lower = (a/2)^(1/n).
+  const Interval z = clopper_pearson(0, 10, 0.95);
+  EXPECT_EQ(z.lo, 0.0);
+  EXPECT_NEAR(z.hi, 1 - std::pow(0.025, 0.1), 1e-9);
+  const Interval f = clopper_pearson(10, 10, 0.95);
+  EXPECT_NEAR(f.lo, std::pow(0.025, 0.1), 1e-9);
+  EXPECT_EQ(f.hi, 1.0);
+  // Large n: close to the normal approximation.
+  const Interval big = clopper_pearson(50000, 1000000, 0.95);
+  const double se = std::sqrt(0.05 * 0.95 / 1e6);
+  EXPECT_NEAR(big.lo, 0.05 - 1.96 * se, 0.02 * se);
+  EXPECT_NEAR(big.hi, 0.05 + 1.96 * se, 0.02 * se);
+}
+
+TEST(Statistics, ReplicateIntervalIsStudentT) {
+  const std::vector<double> e{1, 2, 3, 4};  // sd = 1.2910, t_{0.975,3} = 3.1824
+  const Interval iv = replicate_interval(e, 2.5, 0.95);
+  EXPECT_NEAR(iv.hi - 2.5, 3.182446305284263 * std::sqrt(5.0 / 3.0) / 2.0, 1e-9);
+  EXPECT_NEAR(2.5 - iv.lo, iv.hi - 2.5, 1e-12);
+}
