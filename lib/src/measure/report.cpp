@@ -131,7 +131,10 @@ std::string MeasureResult::text_report() const {
                    name(options.start_rule), options.boundary_correction ? "on" : "off");
   s += fmt::format("  coarse graining took       {:10.3g} s\n\n", coarse_grain_seconds);
   s += "Jump\n";
-  s += fmt::format("  start (du/dx = 0)          {:10.4f} m\n", start_m);
+  const char* start_label = options.start_rule == JumpStartRule::maximum       ? "start (du/dx = 0)"
+                            : options.start_rule == JumpStartRule::plateau_end ? "start (u plateau's end)"
+                                                                               : "start (u plateau's start)";
+  s += fmt::format("  {:<25}  {:10.4f} m\n", start_label, start_m);
   s += fmt::format("  end (change point)         {:10.4f} m\n", end_m);
   s += fmt::format("  length L                   {:10.4f} m (L/d = {:.4g}, L/h = {:.4g})\n", length_m, length_m / d_m,
                    incoming.h_m > 0 ? length_m / incoming.h_m : 0.0);

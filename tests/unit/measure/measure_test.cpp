@@ -109,6 +109,8 @@ TEST_F(SyntheticJump, FroudeWithinOnePercentWithTheBoundaryCorrection) {
   EXPECT_NEAR(r.start_profile.fit.amplitude_m_s, 0.0, 0.02 * p.u_max);
   // Without the correction phi-bar reads low near the base, so F reads high (DESIGN.md).
   const MeasureResult plain = measure_jump(*set_, MeasureOptions{});
+  std::printf("measured F %.5f without the boundary correction (phi %.4f vs %.4f corrected)\n", plain.froude,
+              plain.incoming.phi, r.incoming.phi);
   EXPECT_GT(plain.froude, r.froude);
   EXPECT_LT(plain.incoming.phi, r.incoming.phi);
 }
