@@ -97,7 +97,8 @@ std::vector<ValidationCase> read_case_index(const fs::path& file) {
     v.why = (*c)["why"].value_or(std::string{});
     if (v.why.empty()) throw InputError(fmt::format("{}: case '{}': key 'why' is missing (say why the case is there)",
                                                     file.string(), v.name));
-    if (const auto scene = (*c)["scene"].value<std::string>()) v.scene = file.parent_path() / *scene;
+    const auto scene = (*c)["scene"].value<std::string>();
+    v.scene = file.parent_path() / (scene ? *scene : "scenes/" + v.name + ".toml");
     out.push_back(std::move(v));
   }
   return out;

@@ -10,6 +10,8 @@
 #include <tuple>
 
 #include "granjump/core/errors.h"
+#include "granjump/dem/scene.h"
+#include "granjump/dem/simulate.h"
 
 using namespace granjump;
 
@@ -86,4 +88,29 @@ TEST(CaseSet, RejectsCasesOutsideThePapersRanges) {
   bad.replace(bad.find("why='x'\n"), 8, "");
   EXPECT_NE(error(head + bad).find("key 'why' is missing"), std::string::npos);
   EXPECT_NE(error(good).find("key 'format'"), std::string::npos);
+}
+
+// Every case has its scene (data/validation/make_scenes.py), the scene loads, carries the index's
+// parameters, and its time step passes the DEM's contact-time check at every fidelity.
+TEST(CaseSet, EveryCaseHasAMatchingScene) {
+  for (const auto& c : read_case_index(default_case_index())) {
+    ASSERT_TRUE(std::filesystem::exists(c.scene)) << c.scene;
+    const dem::Scene s = dem::load_scene(c.scene);
+    EXPECT_EQ(s.kind, dem::SceneKind::standing_jump) << c.name;
+    EXPECT_EQ(s.dim, c.dim) << c.name;
+    EXPECT_EQ(s.fidelity, "paper") << c.name;
+    EXPECT_DOUBLE_EQ(s.slope_deg, c.slope_deg) << c.name;
+    EXPECT_DOUBLE_EQ(s.mu_b, c.mu_b) << c.name;
+    EXPECT_DOUBLE_EQ(s.grains.mu, c.mu) << c.name;
+    EXPECT_DOUBLE_EQ(s.grains.d_m, c.d_m) << c.name;
+    EXPECT_NEAR(s.reservoir.gate_opening_m / c.d_m, c.H_over_d, 1e-9) << c.name;
+    EXPECT_NEAR(s.chute_length_m / c.d_m, 150, 1e-9) << c.name;
+    if (c.dim == Dimension::three_d) {
+      EXPECT_NEAR(s.width_m / c.d_m, 10, 1e-9) << c.name;
+    }
+    for (const char* level : {"paper", "medium", "quick"}) {
+      const dem::Scene f = dem::load_scene(c.scene, level);
+      EXPECT_NO_THROW(dem::check_time_step(f)) << c.name << " at " << level;
+    }
+  }
 }

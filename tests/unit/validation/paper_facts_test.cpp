@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "granjump/core/scaling_law.h"
@@ -85,7 +86,9 @@ TEST(PaperFacts, HandBuiltTablePassesEveryCoveredFact) {
   EXPECT_FALSE(any_fact_failed(facts));
   // The numbers behind a verdict are the table's: 3-D L/h of J is 40 d / 0.10 m = 16.
   for (const auto& f : facts) {
-    if (f.id == "range_3d") EXPECT_NE(f.numbers.find("max 16"), std::string::npos) << f.numbers;
+    if (f.id == "range_3d") {
+      EXPECT_NE(f.numbers.find("max 16"), std::string::npos) << f.numbers;
+    }
   }
 }
 
@@ -150,7 +153,7 @@ TEST(PaperFacts, PredictionQualityAboveAndBelowLOverH25) {
   int k = 0;
   for (double F : {1.05, 1.08, 1.1, 1.5, 2.0, 3.0, 5.0}) {
     CaseResult r = make({"p", D2, 20, 0.2, 0.5, 10, 0.1, F, 0.5, 0.9, 1, no});
-    r.case_name = "p" + std::to_string(k++);
+    r.case_name = fmt::format("p{}", k++);
     const double loh = jump_length_ratio(gamma, r.phi, r.d_m / r.h_m, r.froude(), r.froude() - 1);
     r.L_m = (loh > 25 ? 1.4 : 1.0) * loh * r.h_m;
     rows.push_back(r);

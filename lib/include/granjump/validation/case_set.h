@@ -23,7 +23,7 @@ struct ValidationCase {
   double d_m = 0;         // mean grain diameter [m]
   ExpectedRegime expected_regime = ExpectedRegime::moderate;  // by parameters, see the index header
   std::string why;
-  std::filesystem::path scene;  // scene file (absolute, resolved against the index's folder); may be empty
+  std::filesystem::path scene;  // DEM scene: key 'scene', else scenes/<name>.toml, beside the index
 
   // tan(zeta) - mu_b: the driving excess of a sliding flow (acceleration / (g cos zeta)).
   double driving_excess() const;
