@@ -36,6 +36,26 @@ granjump_cli_test(size_missing_field 2 "missing input 'u'" size --h 1 --phi 0.5 
 granjump_cli_test(size_bad_dim 2 "dim \\(--dim\\) = '4d'" size --case ${EX}/catching-dam.toml --dim 4d)
 granjump_cli_test(size_unknown_set 2 "no such coefficient set" size --case ${EX}/catching-dam.toml --coefficients nope)
 granjump_cli_test(size_no_subcommand 2 "subcommand" )
+# granjump sweep (examples/sweep-catching-dam.toml; malformed specs in tests/unit/uncertainty/data).
+set(SWEEP --spec ${EX}/sweep-catching-dam.toml --samples 20000)
+set(SWEEP_BAD ${PROJECT_SOURCE_DIR}/tests/unit/uncertainty/data)
+granjump_cli_test(sweep_quantiles 0 "95 % quantile +[0-9.]+ m +CI [0-9.]+ to [0-9.]+ m" sweep ${SWEEP})
+granjump_cli_test(sweep_overflow 0 "overflow probability of a 9 m dam: P\\(required height > 9 m\\) = 0\\.[0-9]+ \\(CI"
+  sweep ${SWEEP})
+granjump_cli_test(sweep_sensitivity 0 "u +0\\.[0-9]+ \\[ *0\\.[0-9]+, +0\\.[0-9]+\\]" sweep ${SWEEP} --sensitivity
+  --sensitivity-samples 2048)
+granjump_cli_test(sweep_json 0 "\"required_height_m\": \\{" sweep ${SWEEP} --method lhs --format json)
+granjump_cli_test(sweep_csv 0 "required_height_m,quantile,0\\.95," sweep ${SWEEP} --method mc --format csv)
+granjump_cli_test(sweep_out 0 "per-sample table: .*sweep-samples\\.csv \\(20000 rows\\)" sweep ${SWEEP}
+  --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-samples.csv)
+granjump_cli_test(sweep_plot 0 "figure: .*required-height-exceedance\\.png" sweep ${SWEEP}
+  --plot ${CMAKE_CURRENT_BINARY_DIR}/sweep-plot)
+granjump_cli_test(sweep_bad_dist 2 "key 'h': dist = 'gauss': expected normal" sweep --spec ${SWEEP_BAD}/sweep-bad-dist.toml)
+granjump_cli_test(sweep_no_jump 3 "no sample of 1000 has a design value.*no standing jump: F <= 1"
+  sweep --spec ${SWEEP_BAD}/sweep-no-jump.toml --samples 1000)
+granjump_cli_test(sweep_bad_method 2 "--method" sweep ${SWEEP} --method grid)
+granjump_cli_test(sweep_bad_quantile 2 "--quantiles: 1\\.5 is not a probability" sweep ${SWEEP} --quantiles 0.5,1.5)
+granjump_cli_test(sweep_missing_spec 2 "--spec: no such file" sweep --spec ${EX}/does-not-exist.toml)
 # granjump measure on the committed synthetic jump (examples/snapshots/make_synthetic_jump.py).
 set(SNAP ${EX}/snapshots/synthetic-jump-2d)
 granjump_cli_test(measure_text 0 "length L +1\\.2288 m" measure --snapshots ${SNAP})

@@ -51,7 +51,7 @@ std::vector<std::filesystem::path> write_sweep_plots(const SweepResult& r, const
 
   std::vector<fs::path> pngs{dir / "required-height-histogram.png", dir / "required-height-exceedance.png"};
   const std::string title = fmt::format("{} {} samples", to_string(r.settings.sampling.method), r.samples);
-  std::string gp = "set terminal pngcairo size 900,600 font 'Sans,11'\nset grid\n";
+  std::string gp = "set terminal pngcairo noenhanced size 900,600 font 'Sans,11'\nset grid\n";
   gp += fmt::format("set output {}\n", gp_string(pngs[0].string() + ".tmp"));
   gp += fmt::format("set title 'Required dam height ({})'\nset xlabel 'required dam height [m]'\n"
                     "set ylabel 'probability density [1/m]'\nset style fill solid 0.6 border -1\nset boxwidth {:.6g}\n"
@@ -82,7 +82,8 @@ std::vector<std::filesystem::path> write_sweep_plots(const SweepResult& r, const
     gp += fmt::format("set output {}\n", gp_string(pngs.back().string() + ".tmp"));
     gp += fmt::format("set title 'Sobol indices of the required dam height ({1} base rows)'\nset ylabel 'index'\n"
                       "set xlabel 'uncertain input'\nset yrange [0:*]\nset style data histograms\n"
-                      "set style histogram errorbars gap 2 lw 1\nset style fill solid 0.7 border -1\nset key top right\n"
+                      "set style histogram errorbars gap 1 lw 1\nset style fill solid 0.7 border -1\nset boxwidth 0.9 relative\n"
+                      "set key top right\n"
                       "plot {0} using 2:3:4:xtic(1) title 'first order S_i' lc rgb '#4472c4', "
                       "{0} using 5:6:7 title 'total ST_i' lc rgb '#ed7d31'\n",
                       gp_string(dir / "sobol-indices.dat"), r.sensitivity->base_rows);

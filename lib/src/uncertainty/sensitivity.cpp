@@ -21,22 +21,22 @@ struct Indices {
 Indices estimate(const std::vector<double>& fa, const std::vector<double>& fb,
                  const std::vector<std::vector<double>>& fab, const std::vector<std::size_t>& rows, double& variance) {
   const std::size_t n = rows.size(), d = fab.size();
-  long double s = 0, ss = 0;
+  double s = 0, ss = 0;
   for (std::size_t r : rows) s += fa[r] + fb[r];
-  const long double m = s / (2.0L * n);
+  const double m = s / (2.0 * static_cast<double>(n));
   for (std::size_t r : rows) ss += (fa[r] - m) * (fa[r] - m) + (fb[r] - m) * (fb[r] - m);
-  variance = static_cast<double>(ss / (2.0L * n - 1));
+  variance = ss / (2.0 * static_cast<double>(n) - 1);
   Indices out{std::vector<double>(d, 0), std::vector<double>(d, 0)};
   if (!(variance > 0)) return out;
   for (std::size_t i = 0; i < d; ++i) {
-    long double first = 0, total = 0;
+    double first = 0, total = 0;
     for (std::size_t r : rows) {
       const double diff = fab[i][r] - fa[r];
       first += (fb[r] - m) * diff;  // centred f(B): same expectation, far smaller variance
       total += diff * diff;
     }
-    out.first[i] = static_cast<double>(first / n) / variance;
-    out.total[i] = static_cast<double>(total / (2.0L * n)) / variance;
+    out.first[i] = first / static_cast<double>(n) / variance;
+    out.total[i] = total / (2.0 * static_cast<double>(n)) / variance;
   }
   return out;
 }
