@@ -98,7 +98,8 @@ TEST_F(SyntheticJump, FroudeWithinOnePercentWithTheBoundaryCorrection) {
   o.boundary_correction = true;
   const MeasureResult r = measure_jump(*set_, o);
   EXPECT_NEAR(r.froude / F, 1.0, 0.01) << "h = " << r.incoming.h_m << " phi = " << r.incoming.phi;
-  std::printf("measured F %.5f (corrected), prescribed %.5f\n", r.froude, F);
+  std::printf("measured F %.5f (corrected), prescribed %.5f; h %.4f m, phi %.4f, h phi %.5f m (prescribed %.5f m)\n",
+              r.froude, F, r.incoming.h_m, r.incoming.phi, r.incoming.h_m * r.incoming.phi, p.h_s * phi0);
   // Plug flow: both slip velocities equal the velocity; F_s from it.
   EXPECT_NEAR(r.incoming.slip_grain_m_s, p.u_max, 0.005 * p.u_max);
   EXPECT_NEAR(r.incoming.slip_coarse_grained_m_s, p.u_max, 0.005 * p.u_max);
