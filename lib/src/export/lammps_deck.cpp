@@ -29,12 +29,12 @@ double tsuji_alpha(double e) {
   return 1.2728 + e * (-4.2783 + e * (11.087 + e * (-22.348 + e * (27.467 + e * (-18.022 + e * 4.8218)))));
 }
 
-double tsuji_input_for_restitution(double e) {
-  const double target = 2.0 * damping_ratio_for_restitution(e);  // c_n / sqrt(m_eff k_n)
-  if (target > tsuji_alpha(0.0))
-    throw InputError(fmt::format("restitution e = {}: LAMMPS damping tsuji reaches c_n/sqrt(m k_n) <= {:.4f}, "
-                                 "e = {} needs {:.4f}; expected e >= 0.075",
-                                 e, tsuji_alpha(0.0), e, target));
+double tsuji_input_for_damping_ratio(double beta) {
+  const double target = 2.0 * beta;  // c_n / sqrt(m_eff k_n)
+  if (!(target >= 0.0) || target > tsuji_alpha(0.0))
+    throw InputError(fmt::format("damping ratio {:.6g}: LAMMPS damping tsuji reaches c_n/sqrt(m k_n) <= {:.4f} "
+                                 "(damping ratio <= {:.4f}), this needs {:.4f}",
+                                 beta, tsuji_alpha(0.0), tsuji_alpha(0.0) / 2, target));
   if (target <= tsuji_alpha(1.0)) return 1.0;
   double lo = 0.0, hi = 1.0;  // alpha decreases monotonically on [0, 1] (tested)
   for (int i = 0; i < 200 && hi - lo > 1e-16; ++i) {
@@ -42,6 +42,15 @@ double tsuji_input_for_restitution(double e) {
     (tsuji_alpha(mid) > target ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
+}
+
+double tsuji_input_for_restitution(double e) {
+  const double beta = damping_ratio_for_restitution(e);
+  if (2.0 * beta > tsuji_alpha(0.0))
+    throw InputError(fmt::format("restitution e = {}: LAMMPS damping tsuji cannot damp that much (c_n/sqrt(m k_n) "
+                                 "<= {:.4f}, e = {} needs {:.4f}); expected e >= 0.075",
+                                 e, tsuji_alpha(0.0), e, 2.0 * beta));
+  return tsuji_input_for_damping_ratio(beta);
 }
 
 namespace {
@@ -171,8 +180,8 @@ LammpsDeck make_lammps_deck(const Scene& s, const GrainState& g, const LammpsDec
   deck.grains = g.size();
   deck.atom_types = t.types;
   deck.max_stiffness_error = t.max_error;
-  const double e_in = tsuji_input_for_restitution(s.grains.e);
-  const double zeta = damping_ratio_for_restitution(s.grains.e);
+  const double zeta = dem::damping_ratio(s.grains);  // granjump's dashpot ("classic" or "exact_e")
+  const double e_in = tsuji_input_for_damping_ratio(zeta);
   const double skin = s.run.skin_over_d * s.grains.d_m;
   deck.total_steps = s.run.settle_steps + s.run.steps;
   deck.end_time_s = static_cast<double>(deck.total_steps) * s.run.dt_s;
@@ -202,16 +211,19 @@ LammpsDeck make_lammps_deck(const Scene& s, const GrainState& g, const LammpsDec
               : "Axes: the chute's (x down the slope, y across, periodic, z normal to the base).\n";
   in += fmt::format(
       "# Contact law = granjump's (dem/engine.h): linear normal spring k_n, dashpot c_n = 2 zeta sqrt(m_eff k_n)\n"
-      "# with zeta = {:.10f} for e = {} (LAMMPS `damping tsuji` with input {:.15f}, whose Tsuji coefficient\n"
-      "# equals 2 zeta), no attractive normal force (limit_damping); tangential spring k_t = {} k_n with history,\n"
-      "# Coulomb cap mu |F_n|, no tangential dashpot; base z = 0 with mu_b = {} and the grain's mass as m_eff.\n",
-      zeta, s.grains.e, e_in, s.grains.kt_over_kn, s.mu_b);
+      "# with zeta = {:.10f} (e = {}, granjump damping '{}'; LAMMPS `damping tsuji` with input {:.15f}, whose Tsuji\n"
+      "# coefficient equals 2 zeta), no attractive normal force (limit_damping); tangential spring k_t = {} k_n,\n"
+      "# with history, Coulomb cap mu |F_n|, no tangential dashpot; base z = 0 with mu_b = {} and the grain's mass as m_eff.\n",
+      zeta, s.grains.e, s.grains.damping == dem::GrainParameters::Damping::exact_e ? "exact_e" : "classic", e_in,
+      s.grains.kt_over_kn, s.mu_b);
   in += "# Differences from granjump's engine:\n";
   for (const auto& d : deck.differences) in += "#  - " + d + "\n";
   in += fmt::format(
       "# Atom IDs: LAMMPS id = granjump grain id + 1 (LAMMPS IDs start at 1).\n"
       "# Output: dump.<step>.txt (dump custom: id radius x y z vx vy vz omegax omegay omegaz) after settling\n"
-      "# and at the end, and one line `GRANJUMP_PEER ... mean_velocity_m_s=... mean_height_m=...` (grain means).\n\n");
+      "# and at the end, and one line `GRANJUMP_PEER ... mean_velocity_m_s=... mean_height_m=... flow_depth_m=...`:\n"
+      "# grain means at the end; flow depth = 2 x mean grain-centre height averaged over every step of the\n"
+      "# last half of the timed run (one snapshot's mean height wanders by about 2 %% from chaos alone).\n\n");
 
   in += "units           si\n";
   in += fmt::format("dimension       {}\n", two_d ? 2 : 3);
@@ -262,11 +274,15 @@ LammpsDeck make_lammps_deck(const Scene& s, const GrainState& g, const LammpsDec
   if (o.dump_every_steps > 0)
     in += fmt::format("dump            snap all custom {} dump.*.txt {}\ndump_modify     snap sort id\n",
                       o.dump_every_steps, dump_cols);
+  // flow depth = 2 x mean grain-centre height, averaged over every step of the last half of the timed run
+  const long window = std::max<long>(1, s.run.steps / 2);
+  deck.depth_window_steps = window;
+  in += fmt::format("fix             depth all ave/time 1 {} {} c_height\n", window, deck.total_steps);
   in += fmt::format("run             {}\n", s.run.steps);
   if (o.dump_every_steps > 0) in += "undump          snap\n";
   in += fmt::format("write_dump      all custom dump.$(step).txt {} modify sort id\n", dump_cols);
   in += "print           \"GRANJUMP_PEER engine=lammps atoms=$(atoms) steps=$(step) time_s=$(time:%.9g) "
-        "mean_velocity_m_s=$(c_vx:%.9g) mean_height_m=$(c_height:%.9g)\"\n";
+        "mean_velocity_m_s=$(c_vx:%.9g) mean_height_m=$(c_height:%.9g) flow_depth_m=$(2*f_depth:%.9g)\"\n";
   deck.input = std::move(in);
   deck.data = data_file_text(s, g, t);
   return deck;
@@ -308,6 +324,7 @@ PeerResult parse_peer_result(const std::string& text, const std::string& source)
   r.time_s = get("time_s");
   r.mean_velocity_m_s = get("mean_velocity_m_s");
   r.mean_height_m = get("mean_height_m");
+  r.flow_depth_m = get("flow_depth_m");
   r.atoms = static_cast<long>(get("atoms"));
   return r;
 }

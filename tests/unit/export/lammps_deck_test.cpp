@@ -170,6 +170,8 @@ TEST(LammpsDeck, TwoDimensionalChuteMapsAxesAndGrains) {
   EXPECT_NE(in.find("id radius x y z vx vy vz omegax omegay omegaz"), std::string::npos);
   EXPECT_NE(in.find("run             100\n"), std::string::npos);
   EXPECT_NE(in.find("run             200\n"), std::string::npos);
+  EXPECT_EQ(deck.depth_window_steps, 100);
+  EXPECT_NE(in.find("fix             depth all ave/time 1 100 300 c_height\n"), std::string::npos);
 
   // data file: every grain once, LAMMPS (x, y) = chute (x, z), omega_z = -omega_y, x wrapped into [0, L)
   const auto atoms = section_lines(deck.data, "Atoms # sphere");
@@ -270,13 +272,26 @@ TEST(LammpsDeck, WritesBothFilesAtomically) {
 
 TEST(LammpsDeck, ParsesTheResultLine) {
   const std::string out = "Loop time of 1 on 2 procs\nGRANJUMP_PEER engine=lammps atoms=60 steps=300 time_s=0.09 "
-                          "mean_velocity_m_s=1.25 mean_height_m=0.0625\nTotal wall time: 0:00:01\n";
+                          "mean_velocity_m_s=1.25 mean_height_m=0.0625 flow_depth_m=0.126\nTotal wall time: 0:00:01\n";
   const peer::PeerResult r = peer::parse_peer_result(out, "log");
   EXPECT_EQ(r.atoms, 60);
   EXPECT_DOUBLE_EQ(r.time_s, 0.09);
   EXPECT_DOUBLE_EQ(r.mean_velocity_m_s, 1.25);
   EXPECT_DOUBLE_EQ(r.mean_height_m, 0.0625);
+  EXPECT_DOUBLE_EQ(r.flow_depth_m, 0.126);
   EXPECT_THROW(peer::parse_peer_result("no result here\n", "log"), InputError);
-  EXPECT_THROW(peer::parse_peer_result("GRANJUMP_PEER atoms=1 time_s=0 mean_velocity_m_s=nan mean_height_m=1\n", "log"),
+  EXPECT_THROW(peer::parse_peer_result("GRANJUMP_PEER atoms=1 time_s=0 mean_velocity_m_s=nan mean_height_m=1 flow_depth_m=2\n", "log"),
                InputError);
+}
+
+TEST(LammpsContactLaw, TsujiInputFollowsGranjumpsDampingChoice) {
+  // "exact_e" (granjump solves the damping ratio for the clamped law) damps more than "classic"
+  dem::GrainParameters g;
+  g.e = 0.5;
+  g.damping = dem::GrainParameters::Damping::exact_e;
+  const double beta = dem::damping_ratio(g);
+  EXPECT_GT(beta, peer::damping_ratio_for_restitution(0.5));
+  EXPECT_NEAR(dem::clamped_restitution(beta), 0.5, 1e-9);
+  EXPECT_NEAR(peer::tsuji_alpha(peer::tsuji_input_for_damping_ratio(beta)), 2 * beta, 1e-12);
+  EXPECT_THROW(peer::tsuji_input_for_damping_ratio(0.7), InputError);
 }

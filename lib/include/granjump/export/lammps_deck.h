@@ -29,6 +29,9 @@ double tsuji_alpha(double e_in);
 // for every pair mass: alpha(e_in) = 2 zeta(e). Throws InputError when e is below what tsuji can reach
 // (about 0.075); e >= 0.9999 gives 1 (alpha(1) = 3e-4: practically undamped).
 double tsuji_input_for_restitution(double e);
+// The same for a damping ratio beta = c_n / (2 sqrt(m_eff k_n)) (dem::damping_ratio: granjump's "classic" or
+// "exact_e" dashpot): alpha(e_in) = 2 beta. Throws InputError for beta above alpha(0)/2 = 0.6364.
+double tsuji_input_for_damping_ratio(double beta);
 
 struct LammpsDeckOptions {
   std::string data_file = "grains.data";   // written beside in.lammps
@@ -47,6 +50,7 @@ struct LammpsDeck {
   std::vector<std::string> differences;    // from granjump's engine, also in the deck's header comment
   long total_steps = 0;
   double end_time_s = 0;                   // simulated time at the end of the deck [s]
+  long depth_window_steps = 0;             // flow depth averaged over the last this many steps
 };
 
 // The deck for a scene starting from `grains` (normally dem::initial_grains(scene)). periodic_chute
@@ -62,6 +66,7 @@ std::vector<std::filesystem::path> write_lammps_deck(const LammpsDeck& deck, con
 // parsed. Throws InputError naming `source` when the line or one of its numbers is missing.
 struct PeerResult {
   double time_s = 0, mean_velocity_m_s = 0, mean_height_m = 0;
+  double flow_depth_m = 0;  // 2 x mean grain-centre height, averaged over the deck's depth window
   long atoms = 0;
 };
 PeerResult parse_peer_result(const std::string& text, const std::string& source);

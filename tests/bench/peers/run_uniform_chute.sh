@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# DEM throughput of granjump, LAMMPS and YADE on the benchmark scene examples/scenes/uniform-chute-2d.toml
+# (issue 4, item 3), timed in one run: the engines alternate, each repetition runs all of them, the table
+# gives medians over the repetitions, ratios to granjump's 1-thread figure and the end mean velocity.
+#
+#   tests/bench/peers/run_uniform_chute.sh [--reps N] [--no-yade] [--keep DIR]
+#
+# Needs: a built granjump (build/app/granjump, or $GRANJUMP), Debian `lammps` and `openmpi-bin`, and for the
+# YADE row Debian `yade` (apt-get install yade; the row is skipped with a note when it is missing).
+# Every engine starts from the same grains: granjump writes them (--write-initial), LAMMPS reads them
+# through grains_csv_to_lammps.py, YADE reads the CSV. Throughput = grains x 20000 timed steps / wall time
+# of those steps (start-up and the 5000 settling steps excluded).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../../.." && pwd)
+gj=${GRANJUMP:-$root/build/app/granjump}
+scene=$root/examples/scenes/uniform-chute-2d.toml
+py=/usr/bin/python3
+reps=3 yade_on=1 keep=""
+while (($#)); do
+  case $1 in
+    --reps) reps=$2; shift 2 ;;
+    --no-yade) yade_on=0; shift ;;
+    --keep) keep=$2; shift 2 ;;
+    *) echo "usage: $0 [--reps N] [--no-yade] [--keep DIR]" >&2; exit 2 ;;
+  esac
+done
+[[ -x $gj ]] || { echo "$0: no granjump at $gj (build it, or set GRANJUMP)" >&2; exit 2; }
+command -v lmp >/dev/null || { echo "$0: no lmp: apt-get install lammps openmpi-bin" >&2; exit 2; }
+if ((yade_on)) && ! command -v yade >/dev/null; then
+  echo "$0: yade not installed (apt-get install yade): the YADE row is skipped" >&2
+  yade_on=0
+fi
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+if [[ -n $keep ]]; then work=$keep; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
+
+"$gj" simulate --scene "$scene" --write-initial "$work/init.csv" --steps 0 --no-progress
+"$py" "$here/grains_csv_to_lammps.py" "$work/init.csv" "$work/init.data" --length-m 4
+
+lmp_in=$here/uniform_chute_2d.lmp
+for ((rep = 1; rep <= reps; rep++)); do
+  echo "repetition $rep/$reps" >&2
+  "$gj" simulate --scene "$scene" --threads 1 --format json --no-progress >"$work/granjump-1.$rep.out"
+  (cd "$work" && lmp -in "$lmp_in" -var data init.data -log none >"lammps-1.$rep.out")
+  "$gj" simulate --scene "$scene" --threads 2 --format json --no-progress >"$work/granjump-2.$rep.out"
+  (cd "$work" && mpirun --oversubscribe --bind-to none -np 2 lmp -in "$lmp_in" -var data init.data -log none \
+    >"lammps-2.$rep.out")
+  (cd "$work" && lmp -in "$lmp_in" -var data init.data -var contact granular -log none >"lammps_granular-1.$rep.out")
+  if ((yade_on)); then
+    (cd "$work" && yade -n -x "$here/uniform_chute_2d_yade.py" "$work/init.csv" >"yade-1.$rep.out" 2>"yade-1.$rep.err")
+  fi
+done
+
+"$py" - "$work" <<'PY'
+import glob, json, os, re, statistics, sys
+work = sys.argv[1]
+runs = {}
+for f in sorted(glob.glob(os.path.join(work, "*.out"))):
+    name, n, rep = re.match(r"(.+)-(\d+)\.(\d+)\.out$", os.path.basename(f)).groups()
+    text = open(f).read()
+    if name == "granjump":
+        j = json.loads(text)
+        ps, v = j["performance"]["particle_steps_per_second"], j["flow"]["mean_velocity_m_s"]
+    else:
+        line = [l for l in text.splitlines() if l.startswith("GRANJUMP_PEER ")][-1]
+        kv = dict(p.split("=", 1) for p in line.split()[1:])
+        v = float(kv["mean_velocity_m_s"])
+        if name.startswith("lammps"):
+            loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
+            t, _, steps, atoms = loops[-1]          # the timed run (the first one is the settling)
+            ps = int(atoms) * int(steps) / float(t)
+        else:
+            ps = float(kv["particle_steps_per_second"])
+    runs.setdefault((name, int(n)), []).append((ps, v))
+base = statistics.median(p for p, _ in runs[("granjump", 1)])
+vbase = statistics.median(v for _, v in runs[("granjump", 1)])
+label = {"granjump": "granjump", "lammps": "LAMMPS gran/hooke/history", "lammps_granular": "LAMMPS granular (tsuji)",
+         "yade": "YADE ViscElPhys"}
+unit = {"granjump": "threads", "lammps": "MPI ranks", "lammps_granular": "MPI ranks", "yade": "threads"}
+order = ["granjump", "lammps", "lammps_granular", "yade"]
+print("| engine | threads/ranks | median particle-steps/s | granjump 1-thread / engine | end mean velocity [m/s] | vs granjump 1-thread |")
+print("| --- | --- | --- | --- | --- | --- |")
+for key in sorted(runs, key=lambda k: (order.index(k[0]), k[1])):
+    ps = statistics.median(p for p, _ in runs[key])
+    v = statistics.median(v for _, v in runs[key])
+    print(f"| {label[key[0]]} | {key[1]} {unit[key[0]]} | {ps:.3g} | {base / ps:.2f} | {v:.4f} | {100 * (v / vbase - 1):+.2f} % |")
+print(f"\n{len(runs[('granjump', 1)])} repetitions; every run starts from the same 2000 grains and runs 5000 + 20000 "
+      "steps (t = 7.5 s); throughput over the 20000 timed steps.")
+if ("granjump", 2) in runs:
+    print(f"granjump speed-up 1 -> 2 threads: {statistics.median(p for p, _ in runs[('granjump', 2)]) / base:.2f}x")
+PY

@@ -1,0 +1,15 @@
+# Peer-engine equivalence (issue 7, item 3): a small periodic chute exported with `granjump export`, run by
+# LAMMPS under MPI (2 ranks), and the same scene run by granjump's engine; mean velocity along the slope and
+# flow depth (twice the mean grain-centre height) must agree within 2 % after the same simulated time.
+# Needs Debian `lammps` and `openmpi-bin` (./quickstart installs them).
+add_executable(peers_compare compare.cpp)
+target_link_libraries(peers_compare PRIVATE granjump::granjump granjump_warnings)
+
+foreach(case IN ITEMS small-chute-2d small-chute-3d)
+  add_test(NAME peers.lammps_equivalence_${case}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lammps_equivalence.sh $<TARGET_FILE:granjump_cli>
+            $<TARGET_FILE:peers_compare> ${CMAKE_CURRENT_SOURCE_DIR}/${case}.toml
+            ${CMAKE_CURRENT_BINARY_DIR}/${case})
+  set_tests_properties(peers.lammps_equivalence_${case} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
+    ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endforeach()
