@@ -3,7 +3,8 @@
 # (issue 4, item 3), timed in one run: the engines alternate, each repetition runs all of them, the table
 # gives medians over the repetitions, ratios to granjump's 1-thread figure and the end mean velocity.
 #
-#   tests/bench/peers/run_uniform_chute.sh [--reps N] [--no-yade] [--keep DIR]
+#   tests/bench/peers/run_uniform_chute.sh [--reps N] [--yade-reps M] [--no-yade] [--keep DIR]
+# (--yade-reps: YADE only in the first M repetitions; it takes minutes per run here)
 #
 # Needs: a built granjump (build/app/granjump, or $GRANJUMP), Debian `lammps` and `openmpi-bin`, and for the
 # YADE row Debian `yade` (apt-get install yade; the row is skipped with a note when it is missing).
@@ -16,15 +17,17 @@ root=$(cd "$here/../../.." && pwd)
 gj=${GRANJUMP:-$root/build/app/granjump}
 scene=$root/examples/scenes/uniform-chute-2d.toml
 py=/usr/bin/python3
-reps=3 yade_on=1 keep=""
+reps=3 yade_reps="" yade_on=1 keep=""
 while (($#)); do
   case $1 in
     --reps) reps=$2; shift 2 ;;
+    --yade-reps) yade_reps=$2; shift 2 ;;
     --no-yade) yade_on=0; shift ;;
     --keep) keep=$2; shift 2 ;;
-    *) echo "usage: $0 [--reps N] [--no-yade] [--keep DIR]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--reps N] [--yade-reps M] [--no-yade] [--keep DIR]" >&2; exit 2 ;;
   esac
 done
+yade_reps=${yade_reps:-$reps}
 [[ -x $gj ]] || { echo "$0: no granjump at $gj (build it, or set GRANJUMP)" >&2; exit 2; }
 command -v lmp >/dev/null || { echo "$0: no lmp: apt-get install lammps openmpi-bin" >&2; exit 2; }
 if ((yade_on)) && ! command -v yade >/dev/null; then
@@ -38,6 +41,7 @@ if [[ -n $keep ]]; then work=$keep; mkdir -p "$work"; else work=$(mktemp -d); tr
 "$py" "$here/grains_csv_to_lammps.py" "$work/init.csv" "$work/init.data" --length-m 4
 
 lmp_in=$here/uniform_chute_2d.lmp
+load0=$(cut -d" " -f1-3 /proc/loadavg)
 for ((rep = 1; rep <= reps; rep++)); do
   echo "repetition $rep/$reps" >&2
   "$gj" simulate --scene "$scene" --threads 1 --format json --no-progress >"$work/granjump-1.$rep.out"
@@ -46,11 +50,12 @@ for ((rep = 1; rep <= reps; rep++)); do
   (cd "$work" && mpirun --oversubscribe --bind-to none -np 2 lmp -in "$lmp_in" -var data init.data -log none \
     >"lammps-2.$rep.out")
   (cd "$work" && lmp -in "$lmp_in" -var data init.data -var contact granular -log none >"lammps_granular-1.$rep.out")
-  if ((yade_on)); then
+  if ((yade_on && rep <= yade_reps)); then
     (cd "$work" && yade -n -x "$here/uniform_chute_2d_yade.py" "$work/init.csv" >"yade-1.$rep.out" 2>"yade-1.$rep.err")
   fi
 done
 
+echo "$(date -u +%FT%TZ), $(nproc) cores, load average (1/5/15 min) $load0 at the start, $(cut -d" " -f1-3 /proc/loadavg) at the end"
 "$py" - "$work" <<'PY'
 import glob, json, os, re, statistics, sys
 work = sys.argv[1]
@@ -84,7 +89,7 @@ for key in sorted(runs, key=lambda k: (order.index(k[0]), k[1])):
     ps = statistics.median(p for p, _ in runs[key])
     v = statistics.median(v for _, v in runs[key])
     print(f"| {label[key[0]]} | {key[1]} {unit[key[0]]} | {ps:.3g} | {base / ps:.2f} | {v:.4f} | {100 * (v / vbase - 1):+.2f} % |")
-print(f"\n{len(runs[('granjump', 1)])} repetitions; every run starts from the same 2000 grains and runs 5000 + 20000 "
+print(f"\n{len(runs[('granjump', 1)])} repetitions ({len(runs.get(('yade', 1), []))} for YADE); every run starts from the same 2000 grains and runs 5000 + 20000 "
       "steps (t = 7.5 s); throughput over the 20000 timed steps.")
 if ("granjump", 2) in runs:
     print(f"granjump speed-up 1 -> 2 threads: {statistics.median(p for p, _ in runs[('granjump', 2)]) / base:.2f}x")
