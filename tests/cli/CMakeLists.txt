@@ -69,3 +69,9 @@ granjump_cli_test(measure_missing_dir 2 "no such directory" measure --snapshots 
 granjump_cli_test(measure_bad_cutoff 2 "cutoff \\(--cutoff\\) = 1\\.5: out of range" measure --snapshots ${SNAP} --cutoff 1.5)
 granjump_cli_test(measure_no_jump 3 "no jump in \\[0\\.5, 1\\.2\\] m" measure --snapshots ${SNAP} --x-max 1.2)
 granjump_cli_test(measure_lammps_no_match 2 "no file matches" measure --lammps-dump ${EX}/does-not-exist/dump.*)
+# granjump export (issue 7)
+granjump_cli_test(export_lammps 0 "grains 2000, atom types 1, largest k_n binning error 0\\.00 %"
+  export --scene ${EX}/scenes/uniform-chute-2d.toml --engine lammps --out ${CMAKE_CURRENT_BINARY_DIR}/export-uniform)
+granjump_cli_test(export_standing_jump 2 "scene.kind 'standing_jump': the LAMMPS export supports 'periodic_chute'"
+  export --scene ${EX}/scenes/jump-2d-h10.toml --out ${CMAKE_CURRENT_BINARY_DIR}/export-jump)
+granjump_cli_test(export_bad_engine 2 "--engine: yade not in" export --scene ${EX}/scenes/uniform-chute-2d.toml --engine yade --out ${CMAKE_CURRENT_BINARY_DIR}/export-x)
