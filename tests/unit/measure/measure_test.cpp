@@ -128,6 +128,34 @@ TEST_F(SyntheticJump, JsonCarriesTheDocumentedKeys) {
   EXPECT_NE(r.text_report().find("length L"), std::string::npos);
 }
 
+TEST(SyntheticJump3d, LengthAndFroudeAveragedAcrossTheWidth) {
+  // The same prescribed jump in a 3-D periodic slab 4 cells wide: phi = (4/3) pi r^3 / s^3 = 0.368.
+  const PrescribedJump p;
+  const double r = 0.02, s = 0.045, phi0 = 4.0 / 3.0 * pi * r * r * r / (s * s * s);
+  std::mt19937_64 rng(17);
+  SnapshotSet set;
+  set.dim = Dimension::three_d;
+  set.slope_deg = 24, set.d_m = 0.04, set.width_m = 4 * s, set.ignore_x_below_m = 0.5, set.chute_length_m = 5.5;
+  for (int t = 0; t < 6; ++t)
+    set.snapshots.push_back(testing::stratified_packing(
+        true, r, s, 0.2, 5.5, 4, [&](double x) { return p.h(x); }, [&](double x) { return p.u(x); }, rng));
+  MeasureOptions o;
+  o.boundary_correction = true;
+  const MeasureResult m = measure_jump(set, o);
+  EXPECT_EQ(m.phi_lim, 0.11);
+  EXPECT_NEAR(m.start_m, p.x_s, 0.01);
+  // The change point splits where du/dx crosses half the first segment's mean (-0.66 1/s here), not
+  // at the middle of the smoothed step (-D/2 = -0.75 1/s): the jump's ramp makes that mean smaller
+  // than D. With the 3-D kernel's smoothing this puts the end 1.7 nodes downstream (2-D: 0.7 nodes);
+  // a property of findchangepts on this field, so the 3-D bound is two grid spacings.
+  EXPECT_NEAR(m.end_m, p.x_e, 0.02);
+  EXPECT_NEAR(m.length_m, p.x_e - p.x_s, 0.02);
+  const double F = froude_mass_holdup(p.u_max, p.h_s, phi0, degrees_to_radians(24));
+  EXPECT_NEAR(m.froude / F, 1.0, 0.01);
+  std::printf("3-D: start %.4f end %.4f L %.4f m (prescribed %.4f m), F %.5f (prescribed %.5f), coarse graining %.3f s\n", m.start_m, m.end_m, m.length_m,
+              p.x_e - p.x_s, m.froude, F, m.coarse_grain_seconds);
+}
+
 TEST(BagnoldFit, RecoversAPrescribedProfile) {
   std::vector<double> z, u;
   const double h = 0.3;
