@@ -10,6 +10,7 @@
 #include "granjump/dem/grains.h"
 #include "granjump/dem/scene.h"
 #include "granjump/dem/simulate.h"
+#include "granjump/dem/standing_jump.h"
 
 namespace granjump::cli {
 
@@ -73,7 +74,10 @@ void register_simulate(CLI::App& app) {
       fmt::print("{}", opt->format == "json" ? r.to_json() : r.report());
       return;
     }
-    throw InputError(fmt::format("{}: scene.kind 'standing_jump' is not implemented yet", opt->scene));
+    const dem::StandingJumpResult r = dem::run_standing_jump(scene, run);
+    if (run.progress) fmt::print(stderr, "\n");
+    fmt::print("{}", opt->format == "json" ? r.to_json() : r.report());
+    if (!r.steady()) throw NoJumpError(r.verdict_message());
   });
 }
 

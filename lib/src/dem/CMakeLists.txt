@@ -5,4 +5,5 @@ target_sources(granjump PRIVATE
   grains.cpp
   engine.cpp
   simulate.cpp
-  standing_jump.cpp)
+  standing_jump.cpp
+  snapshot.cpp)

@@ -231,11 +231,11 @@ void apply_fidelity(Scene& s, const std::string& level) {
     return;
   }
   if (level == "quick") {
-    // CI: contacts 4x softer with a 2x time step (same dt / contact-time ratio), shorter chute (2/3),
-    // shorter strict windows, a 2-D periodic width of 5 d in 3-D, shorter periodic runs.
-    if (s.grains.kn_n_m > 0) s.grains.kn_n_m /= 4.0;
-    else s.grains.E_pa /= 4.0;
-    s.run.dt_s *= 2.0;
+    // CI: contacts 2x softer with a sqrt(2)x time step (same dt / contact-time ratio), shorter chute (2/3),
+    // shorter strict windows, a periodic width of 5 d in 3-D, shorter periodic runs.
+    if (s.grains.kn_n_m > 0) s.grains.kn_n_m /= 2.0;
+    else s.grains.E_pa /= 2.0;
+    s.run.dt_s *= std::sqrt(2.0);
     if (s.kind == SceneKind::periodic_chute) {
       s.run.settle_steps = std::min(s.run.settle_steps, 500L);
       s.run.steps = std::min(s.run.steps, 2000L);

@@ -1,24 +1,459 @@
 // The paper's standing-jump procedure (sec. 2.2): see granjump/dem/standing_jump.h.
-#include <cmath>
-#include <fmt/format.h>
+#include "granjump/dem/standing_jump.h"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <fmt/format.h>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "granjump/core/atomic_file.h"
 #include "granjump/core/errors.h"
-#include "granjump/dem/simulate.h"
+#include "granjump/dem/engine.h"
+#include "granjump/dem/snapshot.h"
 
 namespace granjump::dem {
 
-// The reservoir fill: a jittered lattice of init.lattice_spacing_m filling 0 < x < reservoir width,
-// lowest_row_z_m <= z <= fill_height_m (and the periodic width in 3-D).
-GrainState reservoir_grains(const Scene& scene) {
-  Scene s = scene;
-  const double sp = s.init.spacing_m;
-  s.init.columns = static_cast<int>(std::floor(s.reservoir.width_m / sp));
-  s.init.rows = static_cast<int>(std::floor((s.reservoir.fill_height_m - s.init.lowest_row_z_m) / sp)) + 1;
-  if (s.dim == Dimension::three_d) s.init.columns_y = static_cast<int>(std::floor(s.width_m / sp));
-  if (s.init.columns < 1 || s.init.rows < 1 || s.init.columns_y < 1)
+// The reservoir fill: a jittered hexagonal lattice (rows init.lattice_spacing_m * sqrt(3)/2 apart, odd rows
+// shifted by half a spacing) filling 0 < x < reservoir width, lowest_row_z_m <= z <= fill_height_m (square
+// along y in 3-D), radii and velocities drawn as for make_lattice_grains.
+GrainState reservoir_grains(const Scene& s) {
+  const double sp = s.init.spacing_m, r_mean = 0.5 * s.grains.d_m;
+  const double r_max = r_mean * (1 + s.grains.size_spread);
+  const double jit = s.init.jitter_m;
+  if (2 * r_max + 2 * jit > sp)
+    throw InputError(fmt::format("{}: 'init.lattice_spacing_m' = {} m is too small for grains up to {} m with "
+                                 "jitter +-{} m (need >= {} m)", s.source.string(), sp, 2 * r_max, jit,
+                                 2 * r_max + 2 * jit));
+  if (s.init.lowest_row_z_m - jit < r_max)
+    throw InputError(fmt::format("{}: 'init.lowest_row_z_m' = {} m: the lowest grains would overlap the base",
+                                 s.source.string(), s.init.lowest_row_z_m));
+  const double dz = sp * std::sqrt(3.0) / 2.0;
+  const int rows = static_cast<int>(std::floor((s.reservoir.fill_height_m - s.init.lowest_row_z_m) / dz)) + 1;
+  const bool three = s.dim == Dimension::three_d;
+  const int ny = three ? static_cast<int>(std::floor(s.width_m / sp)) : 1;
+  std::mt19937_64 rng(s.init.seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  GrainState g;
+  g.dim = s.dim;
+  std::int64_t id = 0;
+  for (int row = 0; row < rows; ++row) {
+    const double shift = (row % 2) ? 0.5 * sp : 0.0;
+    const int nx = static_cast<int>(std::floor((s.reservoir.width_m - shift - 2 * r_max) / sp)) + 1;
+    for (int cy = 0; cy < ny; ++cy)
+      for (int cx = 0; cx < nx; ++cx) {
+        const double ri = r_mean * (1.0 + s.grains.size_spread * unit(rng));
+        const double xi = r_max + shift + cx * sp + jit * unit(rng);
+        const double yi = three ? (cy + 0.5) * sp + jit * unit(rng) : 0.0;
+        const double zi = s.init.lowest_row_z_m + row * dz + jit * unit(rng);
+        const double vx = s.init.velocity_sd_m_s * normal(rng);
+        const double vy = three ? s.init.velocity_sd_m_s * normal(rng) : 0.0;
+        const double vz = s.init.velocity_sd_m_s * normal(rng);
+        g.push_back(id++, ri, xi, yi, zi, vx, vy, vz);
+      }
+  }
+  if (g.size() == 0)
     throw InputError(fmt::format("{}: the reservoir ({} m x {} m) holds no lattice site of spacing {} m",
                                  s.source.string(), s.reservoir.width_m, s.reservoir.fill_height_m, sp));
-  return make_lattice_grains(s);
+  return g;
+}
+
+const char* to_string(JumpVerdict v) {
+  switch (v) {
+    case JumpVerdict::steady: return "steady";
+    case JumpVerdict::subcritical: return "subcritical";
+    case JumpVerdict::runaway: return "runaway";
+    case JumpVerdict::no_jump: return "no_jump";
+    case JumpVerdict::timeout: return "timeout";
+  }
+  return "?";
+}
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+double sphere_mass(double r, double rho) { return rho * 4.0 / 3.0 * pi * r * r * r; }
+
+struct JumpEstimate {
+  double x_m;            // jump position (chute length if none)
+  bool found;
+  double upstream_speed; // fastest column's mean speed [m/s]
+  double froude;         // classic Froude number of the fastest column (h = top of the column's grains)
+};
+
+// Column-averaged speed along x in 2 d columns from the gate to the outlet; the jump is the first column
+// downstream of the fastest one whose mean speed drops below half of it (columns with < 3 grains skipped).
+JumpEstimate estimate_jump(const GrainState& g, double x_gate, double x_out, double d, double cos_z) {
+  const double w = 2.0 * d;
+  const int nb = std::max(1, static_cast<int>((x_out - x_gate) / w));
+  std::vector<double> sum(nb, 0.0), top(nb, 0.0);
+  std::vector<int> cnt(nb, 0);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.x[i] < x_gate || g.x[i] >= x_out) continue;
+    const int b = std::min(nb - 1, static_cast<int>((g.x[i] - x_gate) / w));
+    sum[b] += g.vx[i], ++cnt[b];
+    top[b] = std::max(top[b], g.z[i] + g.r[i]);
+  }
+  int best = -1;
+  double umax = 0;
+  for (int b = 0; b < nb; ++b)
+    if (cnt[b] >= 3 && sum[b] / cnt[b] > umax) umax = sum[b] / cnt[b], best = b;
+  JumpEstimate e{x_out, false, umax, 0.0};
+  if (best < 0) return e;
+  e.froude = umax / std::sqrt(gravity_m_s2 * std::max(top[best], d) * cos_z);
+  for (int b = best + 1; b < nb; ++b)
+    if (cnt[b] >= 3 && sum[b] / cnt[b] < 0.5 * umax) {
+      e.x_m = x_gate + (b + 0.5) * w;
+      e.found = true;
+      break;
+    }
+  return e;
+}
+
+}  // namespace
+
+StandingJumpResult run_standing_jump(const Scene& scene, const RunOptions& opt) {
+  if (scene.kind != SceneKind::standing_jump)
+    throw InputError(fmt::format("{}: scene.kind is '{}', not 'standing_jump'", scene.source.string(),
+                                 to_string(scene.kind)));
+  Scene s = scene;
+  if (opt.threads) s.run.threads = *opt.threads;
+  check_time_step(s);
+  const double d = s.grains.d_m, H = s.reservoir.gate_opening_m, dt = s.run.dt_s;
+  const double x_gate = s.reservoir.width_m, x_out = s.chute_length_m;
+  const double zeta = s.slope_deg * pi / 180.0, cos_z = std::cos(zeta);
+  const double L_c = x_out - x_gate;
+  const auto& st = s.steady;
+  const auto& oc = s.outlet;
+
+  EngineConfig cfg = EngineConfig::from_scene(s);
+  cfg.z_lost_m = s.reservoir.fill_height_m + 100.0 * d;
+  GrainState g0 = reservoir_grains(s);
+  std::int64_t next_id = static_cast<std::int64_t>(g0.size());
+  Engine eng(cfg, std::move(g0));
+  // plates: 0 back wall, 1 reservoir gate (closed), 2 outlet gate (closed)
+  eng.set_plates({{0.0, 0.0}, {x_gate, 0.0}, {x_out, 0.0}});
+
+  StandingJumpResult R;
+  R.scene_file = s.source.string();
+  R.fidelity = s.fidelity;
+  R.dim = s.dim;
+  R.threads = s.run.threads;
+  R.flux_csv = s.output.flux_csv;
+  R.snapshot_dir = s.output.snapshot_dir;
+  const auto wall0 = clock_type::now();
+  long particle_steps = 0;
+  auto advance = [&](long n) {
+    eng.step(n);
+    particle_steps += n * static_cast<long>(eng.grains().size());
+  };
+
+  // Phase 0: fill (settle with both gates closed)
+  advance(s.run.settle_steps);
+  R.gate_open_time_s = eng.time_s();
+  eng.set_plate_low(1, H);
+
+  // Top insertion slots across the reservoir (x; and y in 3-D), at the initial fill height.
+  const double r_max = 0.5 * d * (1 + s.grains.size_spread);
+  const double slot = 2.2 * r_max;
+  const int nsx = std::max(1, static_cast<int>((x_gate - 2.5 * r_max) / slot - 0.25));
+  const int nsz = std::max(1, static_cast<int>((s.reservoir.fill_height_m - r_max) / slot) + 1);
+  const int nsy = s.dim == Dimension::three_d ? std::max(1, static_cast<int>(s.width_m / slot)) : 1;
+  std::mt19937_64 rng(s.init.seed + 0x9e3779b97f4a7c15ULL);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  long pending_insert = 0;
+  auto count_reservoir = [&](double& mass) {
+    long n = 0;
+    mass = 0;
+    const GrainState& gg = eng.grains();
+    for (std::size_t i = 0; i < gg.size(); ++i)
+      if (gg.x[i] < x_gate) ++n, mass += sphere_mass(gg.r[i], s.grains.rho_p);
+    return n;
+  };
+  double m_res_prev = 0, m_res = 0;
+  long n_res_prev = count_reservoir(m_res_prev);
+
+  SnapshotManifest man;
+  man.dim = s.dim, man.slope_deg = s.slope_deg, man.d_m = d, man.rho_p = s.grains.rho_p;
+  man.width_m = s.width_m, man.chute_length_m = x_out, man.ignore_x_below_m = x_gate;
+  std::unique_ptr<SnapshotWriter> snaps;
+
+  std::string phase = "bore";
+  double opening = 0.0, x_target = x_gate + oc.open_at_fraction * L_c;
+  double x_smooth = x_out, last_control_t = -1;
+  std::deque<std::pair<double, double>> xs_hist;  // (t, x_smooth) over the last drift window
+  double next_snapshot_t = -1;
+  const long every = st.flux_every_steps;
+  const double t_sample = every * dt;
+  const double tau = 0.3;  // s: smoothing time of the jump position
+  long samples = 0;
+  auto last_progress = clock_type::now();
+
+  auto finish = [&](JumpVerdict v, std::string detail) {
+    R.verdict = v;
+    R.verdict_detail = std::move(detail);
+  };
+
+  while (true) {
+    advance(every);
+    ++samples;
+    const double t = eng.time_s();
+    const GrainState& g = eng.grains();
+    // Q2: grains through the outlet (x beyond the outlet plate), removed
+    std::vector<std::size_t> out;
+    double q2_mass = 0;
+    for (std::size_t i = 0; i < g.size(); ++i)
+      if (g.x[i] > x_out) out.push_back(i), q2_mass += sphere_mass(g.r[i], s.grains.rho_p);
+      else if (g.x[i] < -d)
+        throw NumericalError(fmt::format("t = {:.4g} s: grain id {} lost behind the back wall (x = {:.4g} m)", t,
+                                         g.id[i], g.x[i]));
+    // Q1: net grains that left the reservoir since the last sample
+    const long n_res = count_reservoir(m_res);
+    const long q1 = n_res_prev - n_res;
+    const double q1_mass = m_res_prev - m_res;
+    if (!out.empty()) eng.remove_grains(out);
+    // keep the reservoir full: insert as many as left, at free top slots
+    pending_insert += std::max(0L, q1);
+    if (pending_insert > 0) {
+      // slots of a grid over the reservoir, only above the local top of the pile (grains not falling faster
+      // than 0.5 m/s), lowest first
+      const GrainState& gg = eng.grains();
+      std::vector<std::size_t> in_res;
+      std::vector<double> col_top(nsx, 0.0);
+      auto slot_x = [&](int sx, int sz) { return r_max + (sx + 0.5) * slot + (sz % 2) * 0.25 * slot; };
+      for (std::size_t i = 0; i < gg.size(); ++i)
+        if (gg.x[i] < x_gate + r_max) {
+          in_res.push_back(i);
+          if (gg.vz[i] < -0.5) continue;  // m/s: grains still falling onto the pile do not count for its top
+          for (int sx = 0; sx < nsx; ++sx)
+            if (std::fabs(gg.x[i] - slot_x(sx, 0)) < slot) col_top[sx] = std::max(col_top[sx], gg.z[i] + gg.r[i]);
+        }
+      for (int sz = 0; sz < nsz && pending_insert > 0; ++sz)
+        for (int sy = 0; sy < nsy && pending_insert > 0; ++sy)
+          for (int sx = 0; sx < nsx && pending_insert > 0; ++sx) {
+            const double xs = slot_x(sx, sz), ys = (sy + 0.5) * slot;
+            const double zs = r_max + sz * slot;
+            if (zs < col_top[sx] + r_max) continue;
+            bool free = true;
+            for (std::size_t i : in_res) {
+              double dy = 0;
+              if (s.dim == Dimension::three_d) {
+                dy = gg.y[i] - ys;
+                dy -= s.width_m * std::round(dy / s.width_m);
+              }
+              const double dx = gg.x[i] - xs, dz = gg.z[i] - zs;
+              if (dx * dx + dy * dy + dz * dz < (gg.r[i] + r_max) * (gg.r[i] + r_max) * 1.0001) {
+                free = false;
+                break;
+              }
+            }
+            if (!free) continue;
+            const double r = 0.5 * d * (1 + s.grains.size_spread * unit(rng));
+            eng.add_grain(next_id++, r, xs, ys, zs, 0.0, 0.0, 0.0);
+            in_res.push_back(eng.grains().size() - 1);
+            --pending_insert;
+          }
+    }
+    n_res_prev = count_reservoir(m_res_prev);
+    R.grains_max = std::max(R.grains_max, eng.grains().size());
+
+    // jump position and its smoothed value
+    const JumpEstimate je = estimate_jump(eng.grains(), x_gate, x_out, d, cos_z);
+    const double a = std::min(1.0, t_sample / tau);
+    x_smooth += a * (je.x_m - x_smooth);
+    FluxSample fs;
+    fs.time_s = t, fs.phase = phase, fs.q1_grains = q1, fs.q2_grains = static_cast<long>(out.size());
+    fs.q1_kg_s = q1_mass / t_sample, fs.q2_kg_s = q2_mass / t_sample;
+    fs.jump_x_m = je.x_m, fs.jump_x_smooth_m = x_smooth, fs.outlet_opening_m = opening;
+    fs.upstream_speed_m_s = je.upstream_speed, fs.upstream_froude = je.froude, fs.grains = eng.grains().size();
+
+    // steady-state tests (after the outlet opened)
+    if (phase != "bore") {
+      const std::size_t nh = R.history.size();
+      // paper: means of the last flux_window Q1 and Q2 (this one included) within flux_tolerance
+      if (static_cast<int>(nh) + 1 >= st.flux_window) {
+        double m1 = fs.q1_kg_s, m2 = fs.q2_kg_s;
+        for (int k = 1; k < st.flux_window; ++k) m1 += R.history[nh - k].q1_kg_s, m2 += R.history[nh - k].q2_kg_s;
+        fs.paper_test = m1 > 0 && std::fabs(m1 - m2) <= st.flux_tolerance * m1;
+      }
+      // strict: drift over drift_window_s and Q1, Q2 over long_window_s
+      xs_hist.emplace_back(t, x_smooth);
+      while (!xs_hist.empty() && xs_hist.front().first < t - st.drift_window_s) xs_hist.pop_front();
+      const bool window_full = t - R.outlet_open_time_s >= std::max(st.drift_window_s, st.long_window_s);
+      if (window_full) {
+        double lo = 1e300, hi = -1e300;
+        for (const auto& p : xs_hist) lo = std::min(lo, p.second), hi = std::max(hi, p.second);
+        const long nl = static_cast<long>(std::ceil(st.long_window_s / t_sample));
+        double s1 = fs.q1_kg_s, s2 = fs.q2_kg_s;
+        for (long k = 1; k < nl && k <= static_cast<long>(nh); ++k)
+          s1 += R.history[nh - k].q1_kg_s, s2 += R.history[nh - k].q2_kg_s;
+        fs.strict_test = (hi - lo) < st.drift_max_over_d * d && s1 > 0 && std::fabs(s1 - s2) <= st.long_tolerance * s1;
+      }
+      if (fs.paper_test && R.paper_steady_time_s < 0) R.paper_steady_time_s = t;
+      if (fs.strict_test && R.strict_steady_time_s < 0) R.strict_steady_time_s = t;
+    }
+    R.history.push_back(fs);
+
+    // phase logic and verdicts
+    if (phase == "bore") {
+      if (x_smooth <= x_target && je.found) {
+        phase = "control";
+        opening = oc.initial_opening_m;
+        eng.set_plate_low(2, opening);
+        R.outlet_open_time_s = t;
+        x_target = x_smooth;
+        last_control_t = t;
+      } else if (t - R.gate_open_time_s > st.bore_timeout_s) {
+        if (je.upstream_speed > 0 && je.froude < 1.0)
+          finish(JumpVerdict::subcritical,
+                 fmt::format("the incoming flow is subcritical (Fr = {:.2f} < 1 at {:.2f} m/s): no bore reached "
+                             "x = {:.2f} m within {:.1f} s", je.froude, je.upstream_speed, x_target,
+                             st.bore_timeout_s));
+        else
+          finish(JumpVerdict::no_jump, fmt::format("no bore reached x = {:.2f} m within {:.1f} s after the gate "
+                                                   "opened (jump estimate {:.2f} m)", x_target, st.bore_timeout_s,
+                                                   x_smooth));
+        break;
+      }
+    } else {
+      if (t - last_control_t >= oc.controller_interval_s - 0.5 * t_sample) {
+        // feedback: d(opening)/dt = (H / L_c) [g_x (x_target - x_jump) - g_v v_jump]
+        double v_jump = 0;
+        if (xs_hist.size() >= 2) {
+          const auto& p0 = xs_hist[xs_hist.size() > 10 ? xs_hist.size() - 10 : 0];
+          const auto& p1 = xs_hist.back();
+          if (p1.first > p0.first) v_jump = (p1.second - p0.second) / (p1.first - p0.first);
+        }
+        const double rate = H / L_c * (oc.gain_position_per_s * (x_target - x_smooth) - oc.gain_velocity * v_jump);
+        opening = std::clamp(opening + rate * (t - last_control_t), 0.0, oc.max_opening_m);
+        eng.set_plate_low(2, opening);
+        last_control_t = t;
+      }
+      if (x_smooth > x_out - 4 * d && je.upstream_speed > 0) {
+        finish(JumpVerdict::runaway, fmt::format("the jump was washed out through the outlet at t = {:.2f} s "
+                                                 "(opening {:.3f} m)", t, opening));
+        break;
+      }
+      if (x_smooth < x_gate + 4 * d) {
+        if (je.froude < 1.0)
+          finish(JumpVerdict::subcritical, fmt::format("the jump reached the reservoir gate at t = {:.2f} s; the "
+                                                       "incoming flow is subcritical (Fr = {:.2f})", t, je.froude));
+        else
+          finish(JumpVerdict::no_jump, fmt::format("the jump reached the reservoir gate at t = {:.2f} s with the "
+                                                   "outlet at {:.3f} m (of max {:.3f} m)", t, opening,
+                                                   oc.max_opening_m));
+        break;
+      }
+      if (phase == "control" && R.strict_steady_time_s >= 0) {
+        phase = "snapshots";
+        next_snapshot_t = t;
+        if (!s.output.snapshot_dir.empty() && s.output.snapshots > 0)
+          snaps = std::make_unique<SnapshotWriter>(s.output.snapshot_dir, man);
+      }
+      if (phase == "snapshots" && t >= next_snapshot_t - 0.5 * t_sample) {
+        if (snaps) snaps->write(eng.grains(), t);
+        ++R.snapshots_written;
+        next_snapshot_t += s.output.snapshot_interval_s;
+        if (R.snapshots_written >= std::max(1, s.output.snapshots)) {
+          finish(JumpVerdict::steady, fmt::format("standing jump at x = {:.2f} m", x_smooth));
+          break;
+        }
+      }
+    }
+    if (t - R.gate_open_time_s > st.max_time_s) {
+      finish(JumpVerdict::timeout, fmt::format("no strict steady state within {:.1f} s after the gate opened "
+                                               "(jump at {:.2f} m, paper's test {})", st.max_time_s, x_smooth,
+                                               R.paper_steady_time_s >= 0 ? "passed" : "never passed"));
+      break;
+    }
+    if (opt.progress) {
+      const auto now = clock_type::now();
+      if (std::chrono::duration<double>(now - last_progress).count() > 0.5) {
+        last_progress = now;
+        Progress p;
+        p.time_s = t;
+        p.steps_done = eng.stats().steps;
+        const double el = std::chrono::duration<double>(now - wall0).count();
+        p.steps_per_second = el > 0 ? p.steps_done / el : 0;
+        p.phase = fmt::format("{}: jump {:.2f} m, outlet {:.3f} m, {} grains", phase, x_smooth, opening,
+                              eng.grains().size());
+        opt.progress(p);
+      }
+    }
+  }
+  if (snaps) {
+    if (R.verdict != JumpVerdict::steady) R.snapshots_written = snaps->count();
+    snaps->write_manifest();
+  }
+  if (s.output.snapshot_dir.empty()) R.snapshots_written = 0;
+  R.wall_s = std::chrono::duration<double>(clock_type::now() - wall0).count();
+  R.steps = eng.stats().steps;
+  R.particle_steps_per_second = R.wall_s > 0 ? particle_steps / R.wall_s : 0;
+  R.end_time_s = eng.time_s();
+  R.jump_x_m = x_smooth;
+  R.outlet_opening_m = opening;
+  R.grains_end = eng.grains().size();
+  if (!s.output.flux_csv.empty()) write_file_atomically(s.output.flux_csv, flux_csv_text(R.history));
+  return R;
+}
+
+std::string flux_csv_text(const std::vector<FluxSample>& h) {
+  std::string o = "time_s,phase,q1_grains,q2_grains,q1_kg_s,q2_kg_s,jump_x_m,jump_x_smooth_m,outlet_opening_m,"
+                  "upstream_speed_m_s,upstream_froude,grains,paper_test,strict_test\n";
+  for (const auto& f : h)
+    o += fmt::format("{:.6f},{},{},{},{:.6g},{:.6g},{:.4f},{:.4f},{:.5f},{:.4f},{:.4f},{},{},{}\n", f.time_s, f.phase,
+                     f.q1_grains, f.q2_grains, f.q1_kg_s, f.q2_kg_s, f.jump_x_m, f.jump_x_smooth_m,
+                     f.outlet_opening_m, f.upstream_speed_m_s, f.upstream_froude, f.grains, f.paper_test ? 1 : 0,
+                     f.strict_test ? 1 : 0);
+  return o;
+}
+
+std::string StandingJumpResult::verdict_message() const {
+  return fmt::format("standing jump: verdict {}: {}", to_string(verdict), verdict_detail);
+}
+
+std::string StandingJumpResult::to_json() const {
+  nlohmann::json j;
+  j["scene"] = {{"file", scene_file}, {"kind", "standing_jump"}, {"dim", granjump::to_string(dim)},
+                {"fidelity", fidelity}};
+  j["verdict"] = to_string(verdict);
+  j["verdict_detail"] = verdict_detail;
+  auto opt_time = [](double t) { return t < 0 ? nlohmann::json(nullptr) : nlohmann::json(t); };
+  j["times"] = {{"gate_open_s", gate_open_time_s},
+                {"outlet_open_s", opt_time(outlet_open_time_s)},
+                {"paper_steady_s", opt_time(paper_steady_time_s)},
+                {"strict_steady_s", opt_time(strict_steady_time_s)},
+                {"end_s", end_time_s}};
+  j["jump"] = {{"x_m", jump_x_m}, {"outlet_opening_m", outlet_opening_m}};
+  j["grains"] = {{"end", grains_end}, {"max", grains_max}};
+  j["performance"] = {{"wall_s", wall_s}, {"steps", steps}, {"threads", threads},
+                      {"particle_steps_per_second", particle_steps_per_second}};
+  j["output"] = {{"snapshot_dir", snapshot_dir.string()}, {"snapshots", snapshots_written},
+                 {"flux_csv", flux_csv.string()}, {"flux_samples", history.size()}};
+  return j.dump(2) + "\n";
+}
+
+std::string StandingJumpResult::report() const {
+  std::string o;
+  o += fmt::format("scene {} (standing_jump, {}, fidelity {})\n", scene_file, granjump::to_string(dim), fidelity);
+  o += fmt::format("verdict: {} ({})\n", to_string(verdict), verdict_detail);
+  auto t = [](double v) { return v < 0 ? std::string("never") : fmt::format("t = {:.2f} s", v); };
+  o += fmt::format("reservoir gate opened at t = {:.2f} s; outlet opened {}; paper's steady test first passed {}; "
+                   "strict test first passed {}\n", gate_open_time_s, t(outlet_open_time_s), t(paper_steady_time_s),
+                   t(strict_steady_time_s));
+  o += fmt::format("end t = {:.2f} s: jump at x = {:.3f} m, outlet opening {:.4f} m, {} grains (max {})\n",
+                   end_time_s, jump_x_m, outlet_opening_m, grains_end, grains_max);
+  o += fmt::format("{} snapshots{}; {} flux samples{}\n", snapshots_written,
+                   snapshot_dir.empty() ? "" : " in " + snapshot_dir.string(), history.size(),
+                   flux_csv.empty() ? "" : " in " + flux_csv.string());
+  o += fmt::format("wall {:.2f} s, {} steps, {:.4g} particle-steps/s, {} thread(s)\n", wall_s, steps,
+                   particle_steps_per_second, threads);
+  return o;
 }
 
 }  // namespace granjump::dem

@@ -76,9 +76,9 @@ TEST(DemScene, QuickFidelityKeepsTheTimeStepRatio) {
   Scene paper = load_scene(scenes / "uniform-chute-2d.toml");
   Scene quick = paper;
   apply_fidelity(quick, "quick");
-  // contact time scales as 1/sqrt(k): 4x softer -> 2x longer, and dt doubles
-  EXPECT_NEAR(binary_contact_time_s(quick) / binary_contact_time_s(paper), 2.0, 1e-12);
-  EXPECT_DOUBLE_EQ(quick.run.dt_s / paper.run.dt_s, 2.0);
+  // contact time scales as 1/sqrt(k): 2x softer -> sqrt(2)x longer, and so does dt
+  EXPECT_NEAR(binary_contact_time_s(quick) / binary_contact_time_s(paper), std::sqrt(2.0), 1e-12);
+  EXPECT_DOUBLE_EQ(quick.run.dt_s / paper.run.dt_s, std::sqrt(2.0));
   EXPECT_THROW(apply_fidelity(quick, "ultra"), InputError);
 }
 

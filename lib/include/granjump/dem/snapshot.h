@@ -1,0 +1,42 @@
+// dem/snapshot: writing the shared snapshot format ("granjump-snapshots-1") that `granjump measure` reads:
+// DIR/snapshots.toml (manifest) and one grain CSV per snapshot (see grains.h for the columns).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "granjump/dem/grains.h"
+
+namespace granjump::dem {
+
+struct SnapshotManifest {
+  Dimension dim = Dimension::two_d;
+  double slope_deg = 0, d_m = 0, rho_p = 0;
+  double width_m = 0;                 // 3-D periodic width (not written in 2-D)
+  double chute_length_m = 0;
+  double ignore_x_below_m = 0;        // the reservoir: measurement ignores x below this
+  struct Entry {
+    std::string file;
+    double time_s = 0;
+  };
+  std::vector<Entry> snapshots;
+};
+
+class SnapshotWriter {
+ public:
+  SnapshotWriter(std::filesystem::path dir, SnapshotManifest manifest);  // creates dir
+  // Write snap_NNNN.csv (atomically) and add it to the manifest.
+  void write(const GrainState& grains, double time_s);
+  // Write DIR/snapshots.toml (atomically), listing every snapshot written so far.
+  void write_manifest() const;
+  int count() const { return static_cast<int>(manifest_.snapshots.size()); }
+
+ private:
+  std::filesystem::path dir_;
+  SnapshotManifest manifest_;
+};
+
+std::string manifest_toml(const SnapshotManifest& m);
+
+}  // namespace granjump::dem
