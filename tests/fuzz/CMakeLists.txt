@@ -18,6 +18,9 @@ endfunction()
 
 granjump_fuzz_target(fuzz_case_file case_file case_file.dict case_file_fuzz.cpp)
 granjump_fuzz_target(fuzz_coefficients coefficients coefficients.dict coefficients_fuzz.cpp)
+granjump_fuzz_target(fuzz_sweep_spec sweep_spec sweep_spec.dict sweep_spec_fuzz.cpp)
+granjump_fuzz_target(fuzz_scene scene scene.dict scene_fuzz.cpp)
+granjump_fuzz_target(fuzz_snapshot snapshot snapshot.dict snapshot_fuzz.cpp)
 
 # The list run_fuzzers.sh reads: one "<executable>:<seed dir>:<dictionary>" per line.
 set(lines "")

@@ -10,6 +10,7 @@ seconds=${2:-30}
 ((seconds <= 60)) || { echo "run_fuzzers.sh: at most 60 s per target (asked $seconds)" >&2; exit 2; }
 list="$build/fuzz-targets.txt"
 [[ -s $list ]] || { echo "run_fuzzers.sh: no $list; configure with -DGRANJUMP_FUZZ=ON" >&2; exit 2; }
+data=$(cd "$(dirname "$0")/../../data" && pwd)
 artifacts="$build/fuzz-artifacts"
 mkdir -p "$artifacts"
 status=0
@@ -20,7 +21,7 @@ while IFS=: read -r exe seeds dict; do
   log="$build/$name.fuzz.log"
   rc=0
   # -timeout: one input > 10 s is a hang; -rss_limit_mb: runaway allocation; -error_exitcode: any crash.
-  GRANJUMP_DATA_DIR="$(dirname "$0")/../../data" "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  GRANJUMP_DATA_DIR="$data" "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -error_exitcode=77 -timeout_exitcode=78 -print_final_stats=1 -dict="$dict" \
     -artifact_prefix="$artifacts/$name-" "$scratch" "$seeds" >"$log" 2>&1 || rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")

@@ -1,9 +1,10 @@
-# Stress tests (issue 8): the analytic chain at the edges of physics against 256-bit MPFR references,
+# Stress tests (issue 8): the analytic chain at the edges of physics against 160-bit MPFR references,
 # output files under interruption, and the bad-input contract of the command line.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 
-granjump_unit_test(stress_test froude_stress_test.cpp balance_stress_test.cpp atomic_file_stress_test.cpp)
+granjump_unit_test(stress_test froude_stress_test.cpp balance_stress_test.cpp atomic_file_stress_test.cpp
+  dem_guard_stress_test.cpp)
 target_link_libraries(stress_test PRIVATE PkgConfig::MPFR)
 
 # The bad-input contract (issue 8, item 4; the table in manuals/user-guide.md, "Errors and exit
@@ -71,3 +72,16 @@ granjump_error_test(no_balance_root 3 "no standing jump balances: .*none has H =
 # prints figures, not a test.
 add_executable(stress_existence_boundary existence_boundary.cpp)
 target_link_libraries(stress_existence_boundary PRIVATE granjump::granjump granjump_warnings)
+
+# The sanitizer/fuzz job needs clang with its sanitizer and libFuzzer runtimes: without them the
+# normal suite fails here (rather than the job being skipped).
+find_program(GRANJUMP_CLANGXX NAMES clang++ clang++-14)
+add_test(NAME toolchain.clang_sanitizers_and_libfuzzer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_sanitizers.sh "${GRANJUMP_CLANGXX}")
+
+# Nothing lost for `granjump sweep --out` (issue 8, item 5): runs killed by SIGINT/SIGTERM/SIGKILL at
+# spread-out moments leave nothing or the complete CSV.
+add_test(NAME stress.sweep_interrupted
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_sweep.sh $<TARGET_FILE:granjump_cli>
+          ${PROJECT_SOURCE_DIR}/examples/sweep-catching-dam.toml)
+set_tests_properties(stress.sweep_interrupted PROPERTIES ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
