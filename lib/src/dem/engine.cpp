@@ -403,7 +403,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
           const double ft2 = dot(Ft, Ft), cap = mu * fn;
           if (ft2 > cap * cap) {
             const double ft = std::sqrt(ft2);
-            if constexpr (BUD) diss += 0.5 * kt * (dot(xi, xi) - (cap / kt) * (cap / kt));
+            if constexpr (BUD) diss += cap * (std::sqrt(dot(xi, xi)) - cap / kt);  // Coulomb slip work
             Ft = (cap / ft) * Ft;  // Coulomb cap mu |F_n|
             xi = (-1.0 / kt) * Ft;
           }
@@ -451,7 +451,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
         const double ft2 = dot(Ft, Ft), cap = mu_wall * fn;
         if (ft2 > cap * cap) {
           const double ft = std::sqrt(ft2);
-          if constexpr (BUD) diss += 0.5 * kt * (dot(xi, xi) - (cap / kt) * (cap / kt));
+          if constexpr (BUD) diss += cap * (std::sqrt(dot(xi, xi)) - cap / kt);  // Coulomb slip work
           Ft = (ft > 0 ? cap / ft : 0.0) * Ft;
           xi = (-1.0 / kt) * Ft;
         }
