@@ -75,3 +75,37 @@ granjump_cli_test(export_lammps 0 "grains 2000, atom types 1, largest k_n binnin
 granjump_cli_test(export_standing_jump 2 "scene.kind 'standing_jump': the LAMMPS export supports 'periodic_chute'"
   export --scene ${EX}/scenes/jump-2d-h10.toml --out ${CMAKE_CURRENT_BINARY_DIR}/export-jump)
 granjump_cli_test(export_bad_engine 2 "--engine: yade not in" export --scene ${EX}/scenes/uniform-chute-2d.toml --engine yade --out ${CMAKE_CURRENT_BINARY_DIR}/export-x)
+# granjump simulate (DEM): the peer-engine interfaces, input errors, and the quick standing jump end to end.
+set(DEMDATA ${PROJECT_SOURCE_DIR}/tests/unit/dem/data)
+granjump_cli_test(simulate_write_initial 0 "wrote 2000 initial grains"
+  simulate --scene ${EX}/scenes/uniform-chute-2d.toml --write-initial ${CMAKE_CURRENT_BINARY_DIR}/dem-init.csv --steps 0)
+granjump_cli_test(simulate_json_keys 0 "\"particle_steps_per_second\": [0-9.e+]+"
+  simulate --scene ${EX}/scenes/uniform-chute-2d.toml --fidelity quick --steps 300 --threads 2 --format json)
+granjump_cli_test(simulate_text 0 "mean velocity along the slope [0-9.]+ m/s"
+  simulate --scene ${EX}/scenes/uniform-chute-2d.toml --fidelity quick --steps 100)
+granjump_cli_test(simulate_dt_refused 2 "'run.dt_s' = 0\\.001 s is above 0\\.1 x the binary contact time"
+  simulate --scene ${DEMDATA}/too-large-dt.toml)
+granjump_cli_test(simulate_unknown_key 2 "unknown key 'grains.diameter'" simulate --scene ${DEMDATA}/unknown-key.toml)
+granjump_cli_test(simulate_bad_fidelity 2 "'scene.fidelity' = 'ultra'"
+  simulate --scene ${EX}/scenes/uniform-chute-2d.toml --fidelity ultra)
+granjump_cli_test(simulate_jump_quick 0 "verdict: steady"
+  simulate --scene ${EX}/scenes/jump-2d-h10.toml --fidelity quick --threads 2
+  --snapshots ${CMAKE_CURRENT_BINARY_DIR}/dem-jump-quick --flux-csv ${CMAKE_CURRENT_BINARY_DIR}/dem-jump-quick.csv)
+
+# Validation and calibration (manuals/validation.md). synthetic-2d.csv: 30 cases drawn from the law with
+# alpha 30, beta 1.3, gamma 39 and lognormal scatter (tests/cli/validation/make_synthetic.py).
+set(VAL ${CMAKE_CURRENT_SOURCE_DIR}/validation)
+granjump_cli_test(calibrate_synthetic 0 "coefficient set \\(2d\\): beta = 1\\.2[89][0-9]* \\(4\\.2\\), gamma = 39\\.[0-9]+"
+  calibrate --data ${VAL}/synthetic-2d.csv --dim 2d --bootstrap 200)
+granjump_cli_test(calibrate_writes_set 0 "wrote coefficient set 'dem' \\(2d\\)"
+  calibrate --data ${VAL}/synthetic-2d.csv --dim 2d --bootstrap 0 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrated-2d.toml)
+granjump_cli_test(calibrate_subcritical_row 2 "case 'syn99': F = 0\\.9 <= 1: no standing jump"
+  calibrate --data ${VAL}/subcritical-2d.csv --dim 2d)
+granjump_cli_test(calibrate_too_few_rows 2 "0 usable 3d case\\(s\\). at least 5 are needed"
+  calibrate --data ${VAL}/synthetic-2d.csv --dim 3d)
+granjump_cli_test(validate_table_pass 0 "PASS +3-D L/h spans about 6-15"
+  validate --table ${VAL}/facts-3d-in-range.csv)
+granjump_cli_test(validate_table_fail 4 "FAIL +3-D L/h spans about 6-15"
+  validate --table ${VAL}/facts-3d-too-long.csv)
+granjump_cli_test(validate_needs_cases 2 "name the cases" validate)
+granjump_cli_test(validate_unknown_case 2 "--case 'nope': no such case" validate --case nope --results ${CMAKE_CURRENT_BINARY_DIR}/validate-unknown)
