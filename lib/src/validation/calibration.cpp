@@ -293,38 +293,50 @@ double round_sig(double x, int digits) {
   return std::stod(fmt::format("{:.{}g}", x, digits));
 }
 
-toml::table fit_table(const LawFit& f) {
-  toml::table t;
-  t.insert("equation", f.equation);
-  t.insert("quantity", f.quantity);
-  t.insert("fitted", f.fitted);
-  t.insert("rows", static_cast<int64_t>(f.rows));
-  if (!f.note.empty()) t.insert("note", f.note);
-  if (!f.fitted) return t;
+// TOML text, written by hand for a readable layout (shortest round-trip numbers, fixed key order);
+// strings are quoted and escaped by toml++. The result is parsed back by load_coefficients in the tests.
+std::string toml_string(const std::string& v) {
+  std::ostringstream o;
+  o << toml::value<std::string>(v);
+  return o.str();
+}
+std::string toml_number(double x) {
+  if (!finite(x)) return "nan";
+  const std::string s = fmt::format("{}", x);
+  return s.find_first_of(".en") == std::string::npos ? s + ".0" : s;
+}
+
+std::string parameter_key(const std::string& name) {
+  std::string key;
+  for (char c : name) key += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  while (key.find("__") != std::string::npos) key.erase(key.find("__"), 1);
+  while (!key.empty() && key.back() == '_') key.pop_back();
+  return key;
+}
+
+std::string fit_toml(const LawFit& f, const std::string& table) {
+  std::string s = fmt::format("\n[fit.{}]\nequation = {}\nquantity = {}\nfitted = {}\nrows = {}\n", table,
+                              toml_string(f.equation), toml_string(f.quantity), f.fitted, f.rows);
+  if (!f.note.empty()) s += fmt::format("note = {}\n", toml_string(f.note));
+  if (!f.fitted) return s;
+  s += fmt::format("r_squared = {}\nresidual_log_sd = {}\nfigure6_error_mean = {}\nfigure6_error_rms = {}\n"
+                   "bootstrap_resamples_used = {}\n",
+                   toml_number(round_sig(f.r_squared, 5)), toml_number(round_sig(f.residual_log_sd, 5)),
+                   toml_number(round_sig(f.figure6_error_mean, 4)), toml_number(round_sig(f.figure6_error_rms, 5)),
+                   f.bootstrap_used);
   for (const auto& p : f.parameters) {
-    std::string key;
-    for (char c : p.name) key += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-    while (key.find("__") != std::string::npos) key.erase(key.find("__"), 1);
-    if (!key.empty() && key.back() == '_') key.pop_back();
-    toml::table pt;
-    pt.insert("value", round_sig(p.value, 7));
-    pt.insert("standard_error", round_sig(p.standard_error, 4));
-    pt.insert("standard_error_of", p.logarithmic ? "ln(value)" : "value");
-    pt.insert("jacobian_interval", toml::array{round_sig(p.jacobian_lo, 6), round_sig(p.jacobian_hi, 6)});
+    s += fmt::format("\n[fit.{}.{}]\nvalue = {}\nstandard_error = {}  # of {}\njacobian_interval = [{}, {}]\n", table,
+                     parameter_key(p.name), toml_number(round_sig(p.value, 7)),
+                     toml_number(round_sig(p.standard_error, 4)), p.logarithmic ? "ln(value)" : "value",
+                     toml_number(round_sig(p.jacobian_lo, 6)), toml_number(round_sig(p.jacobian_hi, 6)));
     if (finite(p.bootstrap_lo))
-      pt.insert("bootstrap_interval", toml::array{round_sig(p.bootstrap_lo, 6), round_sig(p.bootstrap_hi, 6)});
-    if (finite(p.paper_value)) {
-      pt.insert("paper_value", p.paper_value);
-      pt.insert("z_from_paper", round_sig(p.z_from_paper(), 4));
-    }
-    t.insert(key, pt);
+      s += fmt::format("bootstrap_interval = [{}, {}]\n", toml_number(round_sig(p.bootstrap_lo, 6)),
+                       toml_number(round_sig(p.bootstrap_hi, 6)));
+    if (finite(p.paper_value))
+      s += fmt::format("paper_value = {}\nz_from_paper = {}\n", toml_number(p.paper_value),
+                       toml_number(round_sig(p.z_from_paper(), 4)));
   }
-  t.insert("r_squared", round_sig(f.r_squared, 5));
-  t.insert("residual_log_sd", round_sig(f.residual_log_sd, 5));
-  t.insert("figure6_error_mean", round_sig(f.figure6_error_mean, 5));
-  t.insert("figure6_error_rms", round_sig(f.figure6_error_rms, 5));
-  t.insert("bootstrap_resamples_used", static_cast<int64_t>(f.bootstrap_used));
-  return t;
+  return s;
 }
 
 std::string shell_quote(const std::string& s) {
@@ -507,53 +519,38 @@ std::string Calibration::report() const {
 
 std::string coefficient_file_text(const Calibration& c, const CalibrationProvenance& p) {
   const char* dim = to_string(c.options.dim);
-  toml::table t;
-  t.insert("name", p.name);
-  t.insert("dim", std::string(dim));
-  t.insert("status", "calibrated");
-  t.insert("alpha", round_sig(c.alpha, 7));
-  t.insert("beta", round_sig(c.beta, 7));
-  t.insert("gamma", round_sig(c.gamma, 7));
-  t.insert("gamma_log_sd", round_sig(c.gamma_log_sd, 6));
-  toml::table prov;
-  prov.insert("summary", fmt::format("fitted by granjump calibrate to {} {} case(s) of {} (fidelity {}): beta from "
-                                     "(4.2), gamma from (4.3), alpha = gamma/beta",
-                                     c.rows_used, dim, p.data_file, c.fidelities.empty() ? std::string("unknown") : fmt::format("{}", fmt::join(c.fidelities, "+"))));
-  prov.insert("data_file", p.data_file);
-  prov.insert("case_set", p.case_set.empty() ? std::string("unknown") : p.case_set);
-  toml::array cases;
-  for (const auto& n : c.case_names) cases.push_back(n);
-  prov.insert("cases", cases);
-  toml::array fid;
-  for (const auto& f : c.fidelities) fid.push_back(f);
-  prov.insert("fidelity", fid);
-  prov.insert("commit", p.commit.empty() ? std::string("unknown") : p.commit);
-  prov.insert("command", p.command);
-  prov.insert("date", p.date);
-  prov.insert("objective", c.options.objective == CalibrationObjective::log_least_squares ? "log least squares"
-                                                                                          : "figure-6 error");
-  prov.insert("confidence", c.options.confidence);
-  prov.insert("bootstrap_resamples", static_cast<int64_t>(c.options.bootstrap_resamples));
-  prov.insert("bootstrap_seed", static_cast<int64_t>(c.options.seed));
-  prov.insert("paper", "Escobar, Guillard, Einav & Faug (2023), J. Fluid Mech., 'A scaling law for the length of "
-                       "granular jumps down smooth inclines'");
-  t.insert("provenance", prov);
-  toml::table fit;
-  fit.insert("eq4_1", fit_table(c.eq41));
-  fit.insert("eq4_2", fit_table(c.eq42));
-  fit.insert("eq4_3", fit_table(c.eq43));
-  fit.insert("eq4_2_free", fit_table(c.eq42_free));
-  fit.insert("eq4_3_free", fit_table(c.eq43_free));
-  t.insert("fit", fit);
-  std::ostringstream out;
-  out << fmt::format(
+  const std::string fid = c.fidelities.empty() ? std::string("unknown") : fmt::format("{}", fmt::join(c.fidelities, "+"));
+  std::vector<std::string> cases, fids;
+  for (const auto& n : c.case_names) cases.push_back(toml_string(n));
+  for (const auto& f : c.fidelities) fids.push_back(toml_string(f));
+  std::string s = fmt::format(
       "# Calibrated coefficients of the jump-length law, {dim}, written by `granjump calibrate`.\n"
       "# beta is the (4.2) fit, gamma the (4.3) fit (the two the design chain uses); alpha = gamma/beta so that\n"
       "# gamma = alpha beta (sec. 4.2) holds; the (4.1) alpha is in [fit.eq4_1]. gamma_log_sd is predictive:\n"
-      "# sqrt(s^2 + se^2) of ln gamma, with s the (4.3) residual sd. Fit statistics and intervals in [fit.*].\n",
-      fmt::arg("dim", dim));
-  out << t << "\n";
-  return out.str();
+      "# sqrt(s^2 + se^2) of ln gamma, with s the (4.3) residual sd. Fit statistics and intervals in [fit.*];\n"
+      "# method in manuals/validation.md.\n"
+      "name = {name}\ndim = \"{dim}\"\nstatus = \"calibrated\"\n"
+      "alpha = {alpha}\nbeta = {beta}\ngamma = {gamma}\ngamma_log_sd = {sd}\n",
+      fmt::arg("dim", dim), fmt::arg("name", toml_string(p.name)), fmt::arg("alpha", toml_number(round_sig(c.alpha, 7))),
+      fmt::arg("beta", toml_number(round_sig(c.beta, 7))), fmt::arg("gamma", toml_number(round_sig(c.gamma, 7))),
+      fmt::arg("sd", toml_number(round_sig(c.gamma_log_sd, 6))));
+  s += fmt::format("\n[provenance]\nsummary = {}\n",
+                   toml_string(fmt::format("fitted by granjump calibrate to {} {} case(s) of {} (fidelity {}): beta "
+                                           "from (4.2), gamma from (4.3), alpha = gamma/beta",
+                                           c.rows_used, dim, p.data_file, fid)));
+  s += fmt::format("data_file = {}\ncase_set = {}\ncases = [{}]\nfidelity = [{}]\ncommit = {}\ncommand = {}\ndate = {}\n",
+                   toml_string(p.data_file), toml_string(p.case_set.empty() ? "unknown" : p.case_set),
+                   fmt::join(cases, ", "), fmt::join(fids, ", "),
+                   toml_string(p.commit.empty() ? "unknown" : p.commit), toml_string(p.command), toml_string(p.date));
+  s += fmt::format("objective = {}\nconfidence = {}\nbootstrap_resamples = {}\nbootstrap_seed = {}\npaper = {}\n",
+                   toml_string(c.options.objective == CalibrationObjective::log_least_squares ? "log least squares"
+                                                                                              : "figure-6 error"),
+                   toml_number(c.options.confidence), c.options.bootstrap_resamples, c.options.seed,
+                   toml_string("Escobar, Guillard, Einav & Faug (2023), J. Fluid Mech., 'A scaling law for the length "
+                               "of granular jumps down smooth inclines'"));
+  s += fit_toml(c.eq41, "eq4_1") + fit_toml(c.eq42, "eq4_2") + fit_toml(c.eq43, "eq4_3") +
+       fit_toml(c.eq42_free, "eq4_2_free") + fit_toml(c.eq43_free, "eq4_3_free");
+  return s;
 }
 
 std::string current_git_commit() {

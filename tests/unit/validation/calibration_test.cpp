@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <toml++/toml.h>
 
 #include "granjump/core/coefficients.h"
 #include "granjump/core/errors.h"
@@ -259,4 +260,12 @@ TEST(Calibration, CoefficientFileLoadsBack) {
   EXPECT_NEAR(s.gamma_log_sd, c.gamma_log_sd, 1e-5);
   EXPECT_NE(s.provenance.find("20 2d case(s)"), std::string::npos) << s.provenance;
   EXPECT_THROW(load_coefficients(file.string(), Dimension::three_d), InputError);
+  // The fit tables parse and carry the report's numbers.
+  const auto tt = toml::parse_file(file.string());
+  EXPECT_NEAR(*tt["fit"]["eq4_3_free"]["exponent_of_phi"]["value"].value<double>(),
+              c.eq43_free.parameter("exponent of phi").value, 1e-6);
+  EXPECT_EQ(*tt["fit"]["eq4_1"]["rows"].value<int64_t>(), 20);
+  EXPECT_EQ(tt["provenance"]["cases"].as_array()->size(), 20u);
+  EXPECT_EQ(*tt["provenance"]["commit"].value<std::string>(), p.commit);
+  EXPECT_EQ(*tt["provenance"]["bootstrap_seed"].value<int64_t>(), 20230757);
 }

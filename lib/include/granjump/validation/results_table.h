@@ -3,8 +3,9 @@
 // start, the jump length L, the state behind the jump marked *), plus the profile-shape numbers the
 // paper-fact checker reads, wall time and fidelity. Read and written as CSV (one header line).
 //
-// The validation concern owns this table, the calibration of alpha, beta, gamma (calibration.h) and the
-// paper-fact checker (paper_facts.h). It reads results; it never runs the DEM or the measurement itself.
+// The validation concern owns this table, the calibration of alpha, beta, gamma (calibration.h), the
+// paper-fact checker (paper_facts.h), the case set (case_set.h) and validation mode (validate.h), which
+// calls the DEM and the measurement through their public headers.
 #pragma once
 
 #include <filesystem>

@@ -1,0 +1,68 @@
+// `granjump validate`: validation mode. Parses, calls the library (granjump/validation/validate.h),
+// prints. Exit code 4 when a checked paper fact FAILs (documented in manuals/validation.md).
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "commands.h"
+#include "granjump/core/errors.h"
+#include "granjump/validation/validate.h"
+
+namespace granjump::cli {
+
+namespace {
+
+struct ValidateCliOptions {
+  std::vector<std::string> cases;
+  bool all = false;
+  std::string fidelity = "quick", results = "validation-results", coefficients, table, index;
+  int threads = 1;
+};
+
+}  // namespace
+
+void register_validate(CLI::App& app) {
+  auto opt = std::make_shared<ValidateCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "validate", "Validation mode: simulate -> measure -> predict the case set, check the paper's facts");
+  auto* c = sub->add_option("--case", opt->cases, "case name of data/validation/index.toml (repeatable)");
+  auto* a = sub->add_flag("--all", opt->all, "every case of the index");
+  auto* t = sub->add_option("--table", opt->table, "no simulation: check the facts and predictions on this results CSV");
+  c->excludes(a), c->excludes(t), a->excludes(t);
+  sub->add_option("--fidelity", opt->fidelity, "DEM fidelity: paper, medium or quick (default quick)")
+      ->check(CLI::IsMember({"paper", "medium", "quick"}));
+  sub->add_option("--threads", opt->threads, "DEM threads per case (default 1)");
+  sub->add_option("--results", opt->results, "results directory (default validation-results); resumable");
+  sub->add_option("--coefficients", opt->coefficients, "coefficient set name or TOML file for the predictions");
+  sub->add_option("--index", opt->index, "case index (default data/validation/index.toml)");
+  sub->callback([opt]() {
+    ValidationRun run;
+    if (!opt->table.empty()) {
+      run = check_results_table(read_results_csv(opt->table), opt->coefficients);
+    } else {
+      if (!opt->all && opt->cases.empty())
+        throw InputError("validate: name the cases (--case NAME, repeatable), or --all, or --table FILE.csv");
+      ValidateOptions o;
+      o.index = opt->index;
+      o.cases = opt->cases;
+      o.fidelity = opt->fidelity;
+      o.threads = opt->threads;
+      o.results_dir = opt->results;
+      o.coefficients = opt->coefficients;
+      o.log = [](const std::string& line) { fmt::print(stderr, "validate: {}\n", line); };
+      run = run_validation(o);
+    }
+    fmt::print("{}", run.report());
+    if (opt->table.empty()) fmt::print("results written to {}/ (results.csv, predictions.csv, validation.json)\n", opt->results);
+    if (any_fact_failed(run.facts)) {
+      fmt::print(stderr, "granjump: validate: at least one checked paper fact FAILED (exit code 4)\n");
+      std::fflush(stdout);
+      std::fflush(stderr);
+      std::exit(4);
+    }
+  });
+}
+
+}  // namespace granjump::cli

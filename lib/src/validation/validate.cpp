@@ -1,0 +1,267 @@
+#include "granjump/validation/validate.h"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "granjump/core/atomic_file.h"
+#include "granjump/core/errors.h"
+#include "granjump/core/flow.h"
+#include "granjump/core/scaling_law.h"
+#include "granjump/dem/scene.h"
+#include "granjump/dem/standing_jump.h"
+#include "granjump/measure/measure.h"
+#include "granjump/measure/snapshots.h"
+
+namespace granjump {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool finite(double x) { return std::isfinite(x); }
+double error6(double P, double M) { return 2 * (P - M) / (P + M); }  // figure 6
+nlohmann::json num(double x) { return finite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+void say(const ValidateOptions& o, const std::string& line) {
+  if (o.log) o.log(line);
+}
+
+}  // namespace
+
+CasePrediction predict_case(const CaseResult& r, const ScalingCoefficients& c) {
+  CasePrediction p;
+  const double slope = degrees_to_radians(r.zeta_deg);
+  const double Fm1 = froude_mass_holdup_minus_one(r.u_m_s, r.h_m, r.phi, slope);
+  if (!(Fm1 > 0)) return p;
+  const double F = froude_mass_holdup(r.u_m_s, r.h_m, r.phi, slope);
+  p.L_43_m = r.d_m * jump_length_over_d(c.gamma, r.phi, r.h_m / r.d_m, F, Fm1);  // (4.3)
+  p.error_43 = error6(p.L_43_m, r.L_m);
+  p.u_s_42_m_s = slip_velocity(c.beta, r.u_m_s, r.d_m / r.h_m, r.phi);  // (4.2)
+  if (finite(r.u_s_m_s)) {
+    p.error_u_s = error6(p.u_s_42_m_s, r.u_s_m_s);
+    p.L_41_m = r.d_m * jump_length_over_d_basal(c.alpha, r.froude_basal(), Fm1);  // (4.1), measured F_s
+    p.error_41 = error6(p.L_41_m, r.L_m);
+  }
+  return p;
+}
+
+std::vector<CaseResult> ValidationRun::table() const {
+  std::vector<CaseResult> rows;
+  for (const auto& c : cases)
+    if (c.has_result) rows.push_back(c.result);
+  return rows;
+}
+
+std::string ValidationRun::predictions_csv() const {
+  std::string s = "case,dim,F,Fs,L_m,L_41_m,L_43_m,error_41,error_43,L_over_h,L_43_over_h,u_s_m_s,u_s_42_m_s,error_u_s\n";
+  auto f = [](double x) { return finite(x) ? fmt::format("{}", x) : std::string(); };
+  for (const auto& c : cases) {
+    if (!c.has_result) continue;
+    const auto& r = c.result;
+    const auto& p = c.prediction;
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.case_name, to_string(r.dim), f(r.froude()),
+                     f(r.froude_basal()), f(r.L_m), f(p.L_41_m), f(p.L_43_m), f(p.error_41), f(p.error_43),
+                     f(r.length_over_h()), f(p.L_43_m / r.h_m), f(r.u_s_m_s), f(p.u_s_42_m_s), f(p.error_u_s));
+  }
+  return s;
+}
+
+std::string ValidationRun::report() const {
+  std::string s = fmt::format("coefficients: 2d {} ({}), 3d {} ({})\n\n", coefficients_2d.source_file,
+                              coefficients_2d.provisional ? "PROVISIONAL" : "calibrated", coefficients_3d.source_file,
+                              coefficients_3d.provisional ? "PROVISIONAL" : "calibrated");
+  s += fmt::format("{:<26} {:>3} {:>6} {:>6} {:>8} {:>8} {:>8} {:>7} {:>7} {:>7} {:>7}  {}\n", "case", "dim", "F", "Fs",
+                   "L_M [m]", "L41 [m]", "L43 [m]", "e41", "e43", "L/h", "L43/h", "status");
+  for (const auto& c : cases) {
+    if (!c.has_result) {
+      s += fmt::format("{:<26} {:>3} {:>6} {:>6} {:>8} {:>8} {:>8} {:>7} {:>7} {:>7} {:>7}  {}\n", c.name,
+                       to_string(c.dim), "-", "-", "-", "-", "-", "-", "-", "-", "-", c.status);
+      continue;
+    }
+    const auto& r = c.result;
+    const auto& p = c.prediction;
+    auto g = [](double x, int prec) { return finite(x) ? fmt::format("{:.{}f}", x, prec) : std::string("n/a"); };
+    s += fmt::format("{:<26} {:>3} {:>6} {:>6} {:>8} {:>8} {:>8} {:>7} {:>7} {:>7} {:>7}  {}\n", c.name,
+                     to_string(c.dim), g(r.froude(), 3), g(r.froude_basal(), 3), g(r.L_m, 3), g(p.L_41_m, 3),
+                     g(p.L_43_m, 3), g(p.error_41, 3), g(p.error_43, 3), g(r.length_over_h(), 2),
+                     g(p.L_43_m / r.h_m, 2), c.status);
+  }
+  s += "(e = 2(L_P - L_M)/(L_P + L_M), figure 6 of the paper)\n\npaper facts:\n";
+  s += facts_report(facts);
+  return s;
+}
+
+std::string ValidationRun::to_json() const {
+  nlohmann::json j;
+  auto coef = [](const ScalingCoefficients& c) {
+    return nlohmann::json{{"file", c.source_file}, {"status", c.provisional ? "provisional" : "calibrated"},
+                          {"alpha", c.alpha}, {"beta", c.beta}, {"gamma", c.gamma}};
+  };
+  j["coefficients"] = {{"2d", coef(coefficients_2d)}, {"3d", coef(coefficients_3d)}};
+  j["cases"] = nlohmann::json::array();
+  for (const auto& c : cases) {
+    nlohmann::json k = {{"case", c.name}, {"dim", to_string(c.dim)}, {"status", c.status}, {"has_result", c.has_result}};
+    if (c.has_result) {
+      const auto& r = c.result;
+      const auto& p = c.prediction;
+      k["measured"] = {{"zeta_deg", r.zeta_deg}, {"mu_b", num(r.mu_b)}, {"mu", num(r.mu)}, {"H_over_d", num(r.H_over_d)},
+                       {"d_m", r.d_m}, {"h_m", r.h_m}, {"u_m_s", r.u_m_s}, {"phi", r.phi}, {"u_s_m_s", num(r.u_s_m_s)},
+                       {"F", num(r.froude())}, {"Fr", num(r.froude_classic())}, {"Fs", num(r.froude_basal())},
+                       {"L_m", r.L_m}, {"L_over_h", r.length_over_h()}, {"h_star_m", num(r.h_star_m)},
+                       {"u_star_m_s", num(r.u_star_m_s)}, {"phi_star", num(r.phi_star)},
+                       {"bagnold_r2", num(r.bagnold_r2)}, {"wall_time_s", num(r.wall_time_s)},
+                       {"fidelity", r.fidelity}, {"engine", r.engine}};
+      k["predicted"] = {{"L_41_m", num(p.L_41_m)}, {"L_43_m", num(p.L_43_m)}, {"u_s_42_m_s", num(p.u_s_42_m_s)},
+                        {"error_41", num(p.error_41)}, {"error_43", num(p.error_43)}, {"error_u_s", num(p.error_u_s)}};
+    }
+    j["cases"].push_back(k);
+  }
+  j["facts"] = nlohmann::json::parse(facts_json(facts));
+  j["any_fact_failed"] = any_fact_failed(facts);
+  return j.dump(2) + "\n";
+}
+
+ValidationRun check_results_table(const std::vector<CaseResult>& rows, const std::string& coefficients) {
+  const std::string set = coefficients.empty() ? default_coefficient_set() : coefficients;
+  ValidationRun run;
+  run.coefficients_2d = load_coefficients(set, Dimension::two_d);
+  run.coefficients_3d = load_coefficients(set, Dimension::three_d);
+  for (const auto& r : rows) {
+    CaseOutcome c;
+    c.name = r.case_name, c.dim = r.dim, c.status = "from table", c.has_result = true, c.result = r;
+    c.prediction = predict_case(r, r.dim == Dimension::two_d ? run.coefficients_2d : run.coefficients_3d);
+    run.cases.push_back(c);
+  }
+  FactOptions fo;
+  fo.gamma_2d = run.coefficients_2d.gamma, fo.gamma_3d = run.coefficients_3d.gamma;
+  run.facts = check_paper_facts(run.table(), fo);
+  return run;
+}
+
+void write_validation_outputs(const ValidationRun& run, const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(fmt::format("--results '{}': cannot create the directory: {}", dir.string(), ec.message()));
+  write_results_csv(dir / "results.csv", run.table());
+  write_file_atomically(dir / "predictions.csv", run.predictions_csv());
+  write_file_atomically(dir / "validation.json", run.to_json());
+}
+
+ValidationRun run_validation(const ValidateOptions& o) {
+  if (o.threads < 1 || o.threads > 256)
+    throw InputError(fmt::format("--threads = {}: out of range, expected 1 .. 256", o.threads));
+  const fs::path index = o.index.empty() ? default_case_index() : o.index;
+  const auto all = read_case_index(index);
+  std::vector<ValidationCase> chosen;
+  if (o.cases.empty()) {
+    chosen = all;
+  } else {
+    for (const auto& name : o.cases) {
+      auto it = std::find_if(all.begin(), all.end(), [&](const ValidationCase& c) { return c.name == name; });
+      if (it == all.end()) {
+        std::vector<std::string> names;
+        for (const auto& c : all) names.push_back(c.name);
+        throw InputError(fmt::format("--case '{}': no such case in {}; cases: {}", name, index.string(),
+                                     fmt::join(names, ", ")));
+      }
+      chosen.push_back(*it);
+    }
+  }
+  // Validate every scene before the first (long) run.
+  for (const auto& c : chosen) (void)dem::load_scene(c.scene, o.fidelity);
+
+  const std::string set = o.coefficients.empty() ? default_coefficient_set() : o.coefficients;
+  ValidationRun run;
+  run.coefficients_2d = load_coefficients(set, Dimension::two_d);
+  run.coefficients_3d = load_coefficients(set, Dimension::three_d);
+  std::error_code ec;
+  fs::create_directories(o.results_dir / "cases", ec);
+  if (ec) throw InputError(fmt::format("--results '{}': cannot create the directory: {}", o.results_dir.string(), ec.message()));
+
+  for (const auto& vc : chosen) {
+    CaseOutcome out;
+    out.name = vc.name, out.dim = vc.dim;
+    const fs::path dir = o.results_dir / "cases" / vc.name;
+    const fs::path result_file = dir / "result.csv";
+    const auto& coef = vc.dim == Dimension::two_d ? run.coefficients_2d : run.coefficients_3d;
+    if (fs::exists(result_file)) {
+      const auto rows = read_results_csv(result_file);
+      if (rows.size() != 1 || rows[0].case_name != vc.name)
+        throw InputError(fmt::format("{}: expected one row for case '{}'; remove the file to re-run the case",
+                                     result_file.string(), vc.name));
+      if (rows[0].fidelity != o.fidelity)
+        throw InputError(fmt::format("{}: case '{}' was run at fidelity '{}', not '{}'; use another --results "
+                                     "directory or remove the file", result_file.string(), vc.name, rows[0].fidelity,
+                                     o.fidelity));
+      out.has_result = true, out.status = "resumed", out.result = rows[0];
+      out.prediction = predict_case(out.result, coef);
+      say(o, fmt::format("{}: result exists, not re-run ({})", vc.name, result_file.string()));
+      run.cases.push_back(out);
+      continue;
+    }
+    fs::create_directories(dir, ec);
+    fs::remove_all(dir / "snapshots", ec);  // never measure stale snapshots of an interrupted run
+    dem::Scene scene = dem::load_scene(vc.scene, o.fidelity);
+    scene.run.threads = o.threads;
+    scene.output.snapshot_dir = dir / "snapshots";
+    scene.output.flux_csv = dir / "flux.csv";
+    if (scene.output.snapshots < 10) scene.output.snapshots = 10;  // the paper: at least 10 (sec. 2.2)
+    say(o, fmt::format("{}: simulating ({} fidelity, {} thread(s))", vc.name, o.fidelity, o.threads));
+    dem::RunOptions ro;
+    ro.threads = o.threads;
+    const dem::StandingJumpResult sim = dem::run_standing_jump(scene, ro);
+    write_file_atomically(dir / "simulate.json", sim.to_json());
+    auto record_failure = [&](const std::string& why) {
+      out.status = why;
+      nlohmann::json st = {{"case", vc.name}, {"fidelity", o.fidelity}, {"status", why}};
+      write_file_atomically(dir / "status.json", st.dump(2) + "\n");
+      say(o, fmt::format("{}: no result: {}", vc.name, why));
+      run.cases.push_back(out);
+    };
+    if (!sim.steady()) {
+      record_failure(fmt::format("no steady jump: {}", sim.verdict_message()));
+      continue;
+    }
+    say(o, fmt::format("{}: steady after {:.1f} s simulated ({:.0f} s wall); measuring", vc.name, sim.end_time_s, sim.wall_s));
+    measure::MeasureResult m;
+    try {
+      m = measure::measure_jump(measure::read_snapshot_directory(dir / "snapshots"), measure::MeasureOptions{});
+    } catch (const NoJumpError& e) {
+      record_failure(fmt::format("no jump measured: {}", e.what()));
+      continue;
+    }
+    write_file_atomically(dir / "measure.json", m.to_json(false));
+    CaseResult& r = out.result;
+    r.case_name = vc.name, r.dim = vc.dim, r.zeta_deg = vc.slope_deg, r.mu_b = vc.mu_b, r.mu = vc.mu;
+    r.H_over_d = vc.H_over_d, r.d_m = m.d_m;
+    r.h_m = m.incoming.h_m, r.u_m_s = m.incoming.u_m_s, r.phi = m.incoming.phi, r.u_s_m_s = m.slip_m_s;
+    r.L_m = m.length_m;
+    r.h_star_m = m.downstream.h_m, r.u_star_m_s = m.downstream.u_m_s, r.phi_star = m.downstream.phi;
+    r.bagnold_r2 = m.start_profile.fit.valid ? m.start_profile.fit.r_squared : not_measured;
+    r.wall_time_s = sim.wall_s;
+    r.fidelity = o.fidelity, r.engine = "granjump";
+    r.notes = fmt::format("u_s coarse-grained (grain-based {:.4g} m/s); paper steady test at {:.2f} s, strict at {:.2f} s",
+                          m.incoming.slip_grain_m_s, sim.paper_steady_time_s, sim.strict_steady_time_s);
+    if (!(r.L_m > 0) || !(r.h_m > 0) || !(r.u_m_s > 0) || !(r.phi > 0)) {
+      record_failure(fmt::format("measurement not usable: L = {} m, h = {} m, u = {} m/s, phi = {}", r.L_m, r.h_m, r.u_m_s, r.phi));
+      continue;
+    }
+    write_results_csv(result_file, {r});
+    out.has_result = true, out.status = "measured";
+    out.prediction = predict_case(r, coef);
+    say(o, fmt::format("{}: F = {:.3f}, L = {:.3f} m, L/h = {:.2f}", vc.name, r.froude(), r.L_m, r.length_over_h()));
+    run.cases.push_back(out);
+  }
+  FactOptions fo;
+  fo.gamma_2d = run.coefficients_2d.gamma, fo.gamma_3d = run.coefficients_3d.gamma;
+  run.facts = check_paper_facts(run.table(), fo);
+  write_validation_outputs(run, o.results_dir);
+  return run;
+}
+
+}  // namespace granjump
