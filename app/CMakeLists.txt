@@ -5,6 +5,7 @@ add_executable(granjump_cli
   cmd_export.cpp
   cmd_sweep.cpp
   cmd_calibrate.cpp
+  cmd_validate.cpp
   cmd_measure.cpp
   cmd_simulate.cpp)
 set_target_properties(granjump_cli PROPERTIES OUTPUT_NAME granjump)

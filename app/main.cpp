@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   granjump::cli::register_export(app);
   granjump::cli::register_sweep(app);
   granjump::cli::register_calibrate(app);
+  granjump::cli::register_validate(app);
   granjump::cli::register_measure(app);
   granjump::cli::register_simulate(app);
   try {
