@@ -5,7 +5,7 @@ One standing-jump scene per case, in the DEM's scene format (lib/include/granjum
 from the case's parameters and the paper's set-up (Escobar et al. 2023, sec. 2.1-2.2; DESIGN.md "The
 reduced DEM"), at `paper` fidelity (`granjump validate --fidelity` applies the reductions):
   chute 150 d from the back wall to the outlet, reservoir 16 d wide with a gate of opening H,
-  filled to a lattice top of 5 H (settles to about 3.2 H, >= 3 H as the paper asks), kept full;
+  filled to a lattice top of 3.625 H (>= 3 H after settling, as the paper asks), kept full;
   k_n = E d/2 with E = 1e6 Pa (2-D) or 1e7 Pa (3-D), e = 0.5, k_t/k_n = nu = 0.3, spread +-15 %;
   dt = 3e-4 s (2-D) or 3e-5 s (3-D) at d = 4 cm, scaled with d (the binary contact time scales with
   d at fixed E, so d = 2 cm needs dt/2 to keep dt below a tenth of it; the paper quotes one dt);
@@ -68,7 +68,7 @@ mu_w = 0.0
 [reservoir]
 width_m = {g(16 * d)}           # 16 d
 gate_opening_m = {g(H)}     # H = {c['H_over_d']} d
-fill_height_m = {g(5 * H)}      # lattice top 5 H
+fill_height_m = {g(3.625 * H)}      # lattice top 3.625 H (>= 3 H after settling), as examples/scenes/jump-2d-h10.toml
 
 [init]
 lattice_spacing_m = {g(1.175 * d)}
@@ -81,7 +81,7 @@ seed = 1
 dt_s = {g(dt)}
 settle_steps = 3000
 threads = 2
-max_overlap_over_d = 0.3
+max_overlap_over_d = 0.5  # the front hits the closed outlet at ~5 m/s (manuals/dem.md)
 
 [outlet]
 open_at_fraction = 0.5
