@@ -366,6 +366,16 @@ MeasureResult measure_jump(const SnapshotSet& set, const MeasureOptions& opt) {
     r.downstream_froude = froude_mass_holdup(dn.u_m_s, dn.h_m, dn.phi, zeta);
     r.downstream_froude_classic = froude_classic(dn.u_m_s, dn.h_m, zeta);
   }
+  // A change point exists in any signal, noise included: say when what was found does not look like a jump.
+  const double drop = in.u_m_s > 0 ? (in.u_m_s - dn.u_m_s) / in.u_m_s : 0;
+  if (drop < 0.1 || !(dn.h_m > 1.1 * in.h_m))
+    r.warnings.push_back(fmt::format("no clear jump: across [{:.4g}, {:.4g}] m u falls by {:.3g} % and h rises by "
+                                     "{:.3g} % (a standing jump decelerates and thickens the flow markedly); the "
+                                     "limits found may be noise",
+                                     r.start_m, r.end_m, 100 * drop, in.h_m > 0 ? 100 * (dn.h_m / in.h_m - 1) : 0.0));
+  if (r.downstream_froude > 1)
+    r.warnings.push_back(fmt::format("the flow at the jump end is still supercritical (F* = {:.4g} > 1)",
+                                     r.downstream_froude));
   if (!(r.froude > 1))
     r.warnings.push_back(fmt::format("measured F = {:.4g} <= 1 at the jump start: the incoming flow is not "
                                      "supercritical, so no standing jump is expected there",

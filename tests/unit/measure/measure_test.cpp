@@ -86,6 +86,7 @@ TEST_F(SyntheticJump, LengthWithinOneGridSpacing) {
   const auto i45 = static_cast<std::size_t>(std::lround((4.5 - r.x_m.front()) / dx));
   EXPECT_NEAR(r.u_m_s[i45], p.u(4.5), 0.01 * p.u(4.5));
   EXPECT_NEAR(r.h_m[i45] * r.phi[i45], p.h(4.5) * 0.5, 0.02 * p.h(4.5) * 0.5);
+  for (const auto& w : r.warnings) EXPECT_EQ(w.find("no clear jump"), std::string::npos) << w;
   std::printf("measured start %.4f m, end %.4f m, L %.4f m (prescribed %.4f, %.4f, %.4f m)\n", r.start_m, r.end_m,
               r.length_m, p.x_s, p.x_e, p.x_e - p.x_s);
 }
@@ -154,6 +155,27 @@ TEST(SyntheticJump3d, LengthAndFroudeAveragedAcrossTheWidth) {
   EXPECT_NEAR(m.froude / F, 1.0, 0.01);
   std::printf("3-D: start %.4f end %.4f L %.4f m (prescribed %.4f m), F %.5f (prescribed %.5f), coarse graining %.3f s\n", m.start_m, m.end_m, m.length_m,
               p.x_e - p.x_s, m.froude, F, m.coarse_grain_seconds);
+}
+
+TEST(MeasureJump, UniformFlowIsNotAJump) {
+  // A uniform layer with noisy velocities: a maximum and a change point exist in the noise; the
+  // result must say that they are not a jump (or refuse).
+  std::mt19937_64 rng(5), noise_rng(6);
+  std::normal_distribution<double> noise(0, 0.1);
+  SnapshotSet set;
+  set.dim = Dimension::two_d;
+  set.slope_deg = 24, set.d_m = 0.04;
+  Snapshot snap = testing::stratified_packing(
+      false, 0.02, 0.05, 0, 4, 1, [](double) { return 0.4; }, [&](double) { return 2.0 + noise(noise_rng); }, rng);
+  set.snapshots = {snap};
+  try {
+    const MeasureResult r = measure_jump(set, MeasureOptions{});
+    bool flagged = false;
+    for (const auto& w : r.warnings) flagged = flagged || w.find("no clear jump") != std::string::npos;
+    EXPECT_TRUE(flagged) << r.text_report();
+  } catch (const NoJumpError&) {
+    SUCCEED();
+  }
 }
 
 TEST(BagnoldFit, RecoversAPrescribedProfile) {
