@@ -13,3 +13,9 @@ foreach(case IN ITEMS small-chute-2d small-chute-3d)
   set_tests_properties(peers.lammps_equivalence_${case} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
     ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endforeach()
+
+# The exported contact law in LAMMPS itself: binary collisions rebound as granjump's law does (1 rank).
+add_test(NAME peers.lammps_binary_collision
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lammps_collision.sh $<TARGET_FILE:peers_compare>
+          ${CMAKE_CURRENT_BINARY_DIR}/collision)
+set_tests_properties(peers.lammps_binary_collision PROPERTIES TIMEOUT 60)

@@ -1,3 +1,6 @@
+// peers_compare --tsuji-input E: print the LAMMPS `damping tsuji` input for granjump's dashpot at restitution E.
+// peers_compare --collision LAMMPS_OUTPUT E TOLERANCE: compare binary_collision.lmp's rebound ratios with the
+// restitution of granjump's clamped law, dem::clamped_restitution(dem::damping_ratio(e = E, classic)).
 // peers_compare SCENE LAMMPS_OUTPUT TOLERANCE: run SCENE in granjump's engine for the deck's steps and compare
 // the mean velocity along the slope and the flow depth with the GRANJUMP_PEER line of LAMMPS's output.
 // Flow depth h = 2 x mean grain-centre height above the base (the depth of a uniform layer with the same
@@ -21,7 +24,41 @@
 
 using namespace granjump;
 
+namespace {
+
+int collision(const char* file, double e, double tol) {
+  std::ifstream f(file);
+  if (!f) throw InputError(fmt::format("{}: cannot read", file));
+  std::string line, found;
+  while (std::getline(f, line))
+    if (line.rfind("GRANJUMP_COLLISION ", 0) == 0) found = line;
+  double pair = 0, wall = 0;
+  if (found.empty() || std::sscanf(found.c_str(), "GRANJUMP_COLLISION pair=%lf wall=%lf", &pair, &wall) != 2)
+    throw InputError(fmt::format("{}: no 'GRANJUMP_COLLISION pair=... wall=...' line", file));
+  dem::GrainParameters g;
+  g.e = e;
+  const double expected = dem::clamped_restitution(dem::damping_ratio(g));
+  fmt::print("granjump's clamped law (e = {}, classic dashpot): rebound {:.5f}\n", e, expected);
+  fmt::print("LAMMPS, unequal spheres (d 0.034 m / 0.046 m): {:.5f} ({:+.3f} %)\n", pair, 100 * (pair / expected - 1));
+  fmt::print("LAMMPS, sphere on the base: {:.5f} ({:+.3f} %)\n", wall, 100 * (wall / expected - 1));
+  const bool ok = std::abs(pair / expected - 1) <= tol && std::abs(wall / expected - 1) <= tol;
+  fmt::print("{}\n", ok ? "PASS: within tolerance" : "FAIL: restitution differs");
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  try {
+    if (argc == 3 && std::string(argv[1]) == "--tsuji-input") {
+      fmt::print("{}\n", peer::tsuji_input_for_restitution(std::stod(argv[2])));
+      return 0;
+    }
+    if (argc == 5 && std::string(argv[1]) == "--collision") return collision(argv[2], std::stod(argv[3]), std::stod(argv[4]));
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "peers_compare: {}\n", e.what());
+    return 1;
+  }
   if (argc != 4) {
     fmt::print(stderr, "usage: peers_compare SCENE LAMMPS_OUTPUT TOLERANCE\n");
     return 2;

@@ -189,6 +189,8 @@ LammpsDeck make_lammps_deck(const Scene& s, const GrainState& g, const LammpsDec
   deck.differences = {
       "tangential spring: LAMMPS rotates the stored displacement into the new tangent plane keeping its length; "
       "granjump projects it (drops the normal part); same to first order in the rotation per step",
+      "torque lever arm: LAMMPS pair granular takes r_i - delta/2 (to the middle of the overlap), granjump r_i; "
+      "overlaps stay below a few % of d",
       "neighbour list: LAMMPS rebuilds when a grain moved half the skin (granjump: relative to the mean "
       "displacement); this changes no force",
       "the time integrator is velocity Verlet in both (nve/sphere); round-off differs, so individual grain paths "
