@@ -4,6 +4,7 @@
 # gives medians over the repetitions, ratios to granjump's 1-thread figure and the end mean velocity.
 #
 #   tests/bench/peers/run_uniform_chute.sh [--reps N] [--yade-reps M] [--no-yade] [--keep DIR]
+#   tests/bench/peers/run_uniform_chute.sh --summarize DIR   (the table from a kept DIR; unfinished runs skipped)
 # (--yade-reps: YADE only in the first M repetitions; it takes minutes per run here)
 #
 # Needs: a built granjump (build/app/granjump, or $GRANJUMP), Debian `lammps` and `openmpi-bin`, and for the
@@ -12,57 +13,18 @@
 # through grains_csv_to_lammps.py, YADE reads the CSV. Throughput = grains x 20000 timed steps / wall time
 # of those steps (start-up and the 5000 settling steps excluded).
 set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../../.." && pwd)
-gj=${GRANJUMP:-$root/build/app/granjump}
-scene=$root/examples/scenes/uniform-chute-2d.toml
 py=/usr/bin/python3
-reps=3 yade_reps="" yade_on=1 keep=""
-while (($#)); do
-  case $1 in
-    --reps) reps=$2; shift 2 ;;
-    --yade-reps) yade_reps=$2; shift 2 ;;
-    --no-yade) yade_on=0; shift ;;
-    --keep) keep=$2; shift 2 ;;
-    *) echo "usage: $0 [--reps N] [--yade-reps M] [--no-yade] [--keep DIR]" >&2; exit 2 ;;
-  esac
-done
-yade_reps=${yade_reps:-$reps}
-[[ -x $gj ]] || { echo "$0: no granjump at $gj (build it, or set GRANJUMP)" >&2; exit 2; }
-command -v lmp >/dev/null || { echo "$0: no lmp: apt-get install lammps openmpi-bin" >&2; exit 2; }
-if ((yade_on)) && ! command -v yade >/dev/null; then
-  echo "$0: yade not installed (apt-get install yade): the YADE row is skipped" >&2
-  yade_on=0
-fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-if [[ -n $keep ]]; then work=$keep; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
-
-"$gj" simulate --scene "$scene" --write-initial "$work/init.csv" --steps 0 --no-progress
-"$py" "$here/grains_csv_to_lammps.py" "$work/init.csv" "$work/init.data" --length-m 4
-
-lmp_in=$here/uniform_chute_2d.lmp
-load0=$(cut -d" " -f1-3 /proc/loadavg)
-for ((rep = 1; rep <= reps; rep++)); do
-  echo "repetition $rep/$reps" >&2
-  "$gj" simulate --scene "$scene" --threads 1 --format json --no-progress >"$work/granjump-1.$rep.out"
-  (cd "$work" && lmp -in "$lmp_in" -var data init.data -log none >"lammps-1.$rep.out")
-  "$gj" simulate --scene "$scene" --threads 2 --format json --no-progress >"$work/granjump-2.$rep.out"
-  (cd "$work" && mpirun --oversubscribe --bind-to none -np 2 lmp -in "$lmp_in" -var data init.data -log none \
-    >"lammps-2.$rep.out")
-  (cd "$work" && lmp -in "$lmp_in" -var data init.data -var contact granular -log none >"lammps_granular-1.$rep.out")
-  if ((yade_on && rep <= yade_reps)); then
-    (cd "$work" && yade -n -x "$here/uniform_chute_2d_yade.py" "$work/init.csv" >"yade-1.$rep.out" 2>"yade-1.$rep.err")
-  fi
-done
-
-echo "$(date -u +%FT%TZ), $(nproc) cores, load average (1/5/15 min) $load0 at the start, $(cut -d" " -f1-3 /proc/loadavg) at the end"
-"$py" - "$work" <<'PY'
+summary() {
+"$py" - "$1" <<'PY'
 import glob, json, os, re, statistics, sys
 work = sys.argv[1]
 runs = {}
 for f in sorted(glob.glob(os.path.join(work, "*.out"))):
     name, n, rep = re.match(r"(.+)-(\d+)\.(\d+)\.out$", os.path.basename(f)).groups()
     text = open(f).read()
+    if name == "granjump" and not text.strip() or name != "granjump" and "GRANJUMP_PEER " not in text:
+        print(f"(skipped unfinished run {os.path.basename(f)})")
+        continue
     if name == "granjump":
         j = json.loads(text)
         ps, v = j["performance"]["particle_steps_per_second"], j["flow"]["mean_velocity_m_s"]
@@ -94,3 +56,51 @@ print(f"\n{len(runs[('granjump', 1)])} repetitions ({len(runs.get(('yade', 1), [
 if ("granjump", 2) in runs:
     print(f"granjump speed-up 1 -> 2 threads: {statistics.median(p for p, _ in runs[('granjump', 2)]) / base:.2f}x")
 PY
+}
+
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../../.." && pwd)
+gj=${GRANJUMP:-$root/build/app/granjump}
+scene=$root/examples/scenes/uniform-chute-2d.toml
+reps=3 yade_reps="" yade_on=1 keep="" summarize=""
+while (($#)); do
+  case $1 in
+    --reps) reps=$2; shift 2 ;;
+    --yade-reps) yade_reps=$2; shift 2 ;;
+    --no-yade) yade_on=0; shift ;;
+    --keep) keep=$2; shift 2 ;;
+    --summarize) summarize=$2; shift 2 ;;
+    *) echo "usage: $0 [--reps N] [--yade-reps M] [--no-yade] [--keep DIR]" >&2; exit 2 ;;
+  esac
+done
+yade_reps=${yade_reps:-$reps}
+if [[ -n $summarize ]]; then summary "$summarize"; exit 0; fi
+[[ -x $gj ]] || { echo "$0: no granjump at $gj (build it, or set GRANJUMP)" >&2; exit 2; }
+command -v lmp >/dev/null || { echo "$0: no lmp: apt-get install lammps openmpi-bin" >&2; exit 2; }
+if ((yade_on)) && ! command -v yade >/dev/null; then
+  echo "$0: yade not installed (apt-get install yade): the YADE row is skipped" >&2
+  yade_on=0
+fi
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+if [[ -n $keep ]]; then work=$keep; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
+
+"$gj" simulate --scene "$scene" --write-initial "$work/init.csv" --steps 0 --no-progress
+"$py" "$here/grains_csv_to_lammps.py" "$work/init.csv" "$work/init.data" --length-m 4
+
+lmp_in=$here/uniform_chute_2d.lmp
+load0=$(cut -d" " -f1-3 /proc/loadavg)
+for ((rep = 1; rep <= reps; rep++)); do
+  echo "repetition $rep/$reps" >&2
+  "$gj" simulate --scene "$scene" --threads 1 --format json --no-progress >"$work/granjump-1.$rep.out"
+  (cd "$work" && lmp -in "$lmp_in" -var data init.data -log none >"lammps-1.$rep.out")
+  "$gj" simulate --scene "$scene" --threads 2 --format json --no-progress >"$work/granjump-2.$rep.out"
+  (cd "$work" && mpirun --oversubscribe --bind-to none -np 2 lmp -in "$lmp_in" -var data init.data -log none \
+    >"lammps-2.$rep.out")
+  (cd "$work" && lmp -in "$lmp_in" -var data init.data -var contact granular -log none >"lammps_granular-1.$rep.out")
+  if ((yade_on && rep <= yade_reps)); then
+    (cd "$work" && yade -n -x "$here/uniform_chute_2d_yade.py" "$work/init.csv" >"yade-1.$rep.out" 2>"yade-1.$rep.err")
+  fi
+done
+
+echo "$(date -u +%FT%TZ), $(nproc) cores, load average (1/5/15 min) $load0 at the start, $(cut -d" " -f1-3 /proc/loadavg) at the end"
+summary "$work"
