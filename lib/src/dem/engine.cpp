@@ -129,7 +129,9 @@ class Engine::Impl {
   }
 
   template <int D, bool PX, bool FR> void rebuild();
-  template <int D, bool PX, bool FR, bool BUD> void forces();
+  template <int D, bool PX, bool FR, bool BUD> void forces(bool kick = false);
+  double part_sum[max_threads][3] = {};
+  double part_max[max_threads] = {};
   template <int D, bool PX, bool FR, bool BUD> void run(long n);
   void check_state(long step_index);
 };
@@ -290,7 +292,8 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
 }
 
 // ---- forces -----------------------------------------------------------------------------------------
-template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces(bool kick) {
+  const double hdt = 0.5 * cfg.dt_s;
   const std::size_t n = g.size();
   const double Lx = cfg.length_x_m, Ly = cfg.width_y_m;
   const double dt = cfg.dt_s;
@@ -489,6 +492,10 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
       }
       fx[i] = sx, fz[i] = sz, ty[i] = qy;
       if constexpr (D == 3) fy[i] = sy, tx[i] = qx, tz[i] = qz;
+      if (kick) {  // second half kick of velocity Verlet
+        g.vx[i] += hdt * sx * inv_m[i], g.vz[i] += hdt * sz * inv_m[i], g.wy[i] += hdt * qy * inv_I[i];
+        if constexpr (D == 3) g.vy[i] += hdt * sy * inv_m[i], g.wx[i] += hdt * qx * inv_I[i], g.wz[i] += hdt * qz * inv_I[i];
+      }
     }
     part_overlap[t] = max_ov;
     part_worst[t] = worst_id;
@@ -534,16 +541,23 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
   if (need_rebuild) rebuild<D, PX, FR>();
   if (need_forces) forces<D, PX, FR, BUD>();
   for (long s = 0; s < nsteps; ++s) {
-    // first half kick and drift (velocity Verlet, as LAMMPS fix nve/sphere)
-    double sdx = 0, sdy = 0, sdz = 0;
+    // first half kick and drift (velocity Verlet, as LAMMPS fix nve/sphere), in parallel blocks; then the
+    // rebuild test: a grain moved more than skin/2 relative to the mean displacement (pair distances are
+    // invariant under a common translation, so this is as safe as the absolute criterion). Partial sums
+    // are combined in thread order, so the rebuild steps do not depend on scheduling.
+    double worst = 0;
+#pragma omp parallel num_threads(threads)
     {
+      const int t = omp_get_thread_num();
+      const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
       double* X = g.x.data();
       double* Y = g.y.data();
       double* Z = g.z.data();
       double* VX = g.vx.data();
       double* VY = g.vy.data();
       double* VZ = g.vz.data();
-      for (std::size_t i = 0; i < n; ++i) {
+      double sdx = 0, sdy = 0, sdz = 0;
+      for (std::size_t i = lo; i < hi; ++i) {
         VX[i] += h * fx[i] * inv_m[i];
         VZ[i] += h * fz[i] * inv_m[i];
         g.wy[i] += h * ty[i] * inv_I[i];
@@ -568,41 +582,35 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           else if (Y[i] < 0) Y[i] += cfg.width_y_m;
         }
       }
-    }
-    time += dt;
-    ++stats.steps;
-    // rebuild when a grain moved more than skin/2 relative to the mean displacement (pair distances are
-    // invariant under a common translation, so this is as safe as the absolute criterion)
-    if (n > 0) {
-      const double inv_n = 1.0 / static_cast<double>(n);
-      const double mx = sdx * inv_n, my = sdy * inv_n, mz = sdz * inv_n;
-      double worst = 0;
-      for (std::size_t i = 0; i < n; ++i) {
+      part_sum[t][0] = sdx, part_sum[t][1] = sdy, part_sum[t][2] = sdz;
+#pragma omp barrier
+      double ax = 0, ay = 0, az = 0;
+      for (int u = 0; u < threads; ++u) ax += part_sum[u][0], ay += part_sum[u][1], az += part_sum[u][2];
+      const double inv_n = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
+      const double mx = ax * inv_n, my = ay * inv_n, mz = az * inv_n;
+      double w = 0;
+      for (std::size_t i = lo; i < hi; ++i) {
         const double ex = dispx[i] - mx, ez = dispz[i] - mz;
         double e2 = ex * ex + ez * ez;
         if constexpr (D == 3) e2 += (dispy[i] - my) * (dispy[i] - my);
-        worst = std::max(worst, e2);
+        w = std::max(w, e2);
+        if (!(e2 == e2)) w = e2;  // NaN propagates to the test below
       }
-      if (!(worst <= half_skin2)) {
-        if (!std::isfinite(worst)) check_state(stats.steps);
-        rebuild<D, PX, FR>();
-      }
+      part_max[t] = w;
     }
-    forces<D, PX, FR, BUD>();
+    for (int u = 0; u < threads; ++u)
+      if (!(part_max[u] <= worst)) worst = part_max[u];
+    time += dt;
+    ++stats.steps;
+    if (n > 0 && !(worst <= half_skin2)) {
+      if (!std::isfinite(worst)) check_state(stats.steps);
+      rebuild<D, PX, FR>();
+    }
+    forces<D, PX, FR, BUD>(true);
     if (!error.empty()) {
       check_state(stats.steps);
       throw NumericalError(fmt::format("step {} (t = {:.6g} s): {} (time step too large or contacts too soft "
                                        "for these speeds)", stats.steps, time, error));
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      g.vx[i] += h * fx[i] * inv_m[i];
-      g.vz[i] += h * fz[i] * inv_m[i];
-      g.wy[i] += h * ty[i] * inv_I[i];
-      if constexpr (D == 3) {
-        g.vy[i] += h * fy[i] * inv_m[i];
-        g.wx[i] += h * tx[i] * inv_I[i];
-        g.wz[i] += h * tz[i] * inv_I[i];
-      }
     }
     if ((stats.steps & 255) == 0) check_state(stats.steps);
   }

@@ -185,7 +185,8 @@ StandingJumpResult run_standing_jump(const Scene& scene, const RunOptions& opt) 
 
   std::string phase = "bore";
   double opening = 0.0, x_target = x_gate + oc.open_at_fraction * L_c;
-  double x_smooth = x_out, last_control_t = -1;
+  double x_smooth = x_out, last_control_t = -1, rate = 0;
+  const double outlet_rate_m_s = 0.2;  // largest gate speed [m/s]
   std::deque<std::pair<double, double>> xs_hist;  // (t, x_smooth) over the last drift window
   double next_snapshot_t = -1;
   const long every = st.flux_every_steps;
@@ -322,17 +323,32 @@ StandingJumpResult run_standing_jump(const Scene& scene, const RunOptions& opt) 
       }
     } else {
       if (t - last_control_t >= oc.controller_interval_s - 0.5 * t_sample) {
-        // feedback: d(opening)/dt = (H / L_c) [g_x (x_target - x_jump) - g_v v_jump]
+        // feedback law: d(opening)/dt = (H / L_c) [g_x (x_target - x_jump) - g_v v_jump], clamped to
+        // +-outlet_rate_m_s; applied in small steps at every sample so the gate moves smoothly
         double v_jump = 0;
         if (xs_hist.size() >= 2) {
           const auto& p0 = xs_hist[xs_hist.size() > 10 ? xs_hist.size() - 10 : 0];
           const auto& p1 = xs_hist.back();
           if (p1.first > p0.first) v_jump = (p1.second - p0.second) / (p1.first - p0.first);
         }
-        const double rate = H / L_c * (oc.gain_position_per_s * (x_target - x_smooth) - oc.gain_velocity * v_jump);
-        opening = std::clamp(opening + rate * (t - last_control_t), 0.0, oc.max_opening_m);
-        eng.set_plate_low(2, opening);
+        rate = H / L_c * (oc.gain_position_per_s * (x_target - x_smooth) - oc.gain_velocity * v_jump);
+        rate = std::clamp(rate, -outlet_rate_m_s, outlet_rate_m_s);
         last_control_t = t;
+      }
+      {
+        double next = std::clamp(opening + rate * t_sample, 0.0, oc.max_opening_m);
+        if (next < opening) {
+          // never lower the gate onto grains passing under it (it would crush them): stop at their top
+          const GrainState& gg = eng.grains();
+          double top = 0;
+          for (std::size_t i = 0; i < gg.size(); ++i)
+            if (std::fabs(gg.x[i] - x_out) < gg.r[i] && gg.z[i] < opening) top = std::max(top, gg.z[i] + gg.r[i]);
+          next = std::max(next, std::min(opening, top));
+        }
+        if (next != opening) {
+          opening = next;
+          eng.set_plate_low(2, opening);
+        }
       }
       if (x_smooth > x_out - 4 * d && je.upstream_speed > 0) {
         finish(JumpVerdict::runaway, fmt::format("the jump was washed out through the outlet at t = {:.2f} s "

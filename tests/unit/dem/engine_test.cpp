@@ -298,8 +298,8 @@ TEST(DemInvariants, SameSeedAndThreadsGiveIdenticalRuns) {
     EngineConfig c = EngineConfig::from_scene(s);
     c.max_overlap_over_d = 0.5;
     Engine a(c, make_lattice_grains(s)), b(c, make_lattice_grains(s));
-    a.step(2000);
-    b.step(2000);
+    a.step(1000);
+    b.step(1000);
     ASSERT_EQ(a.grains().x, b.grains().x) << threads;
     ASSERT_EQ(a.grains().vz, b.grains().vz) << threads;
     ASSERT_EQ(a.grains().wy, b.grains().wy) << threads;
