@@ -8,4 +8,6 @@ function(granjump_benchmark name)
 endfunction()
 
 granjump_benchmark(bench_chain chain_benchmark.cpp)
+granjump_benchmark(bench_sweep sweep_benchmark.cpp)
+target_compile_definitions(bench_sweep PRIVATE GRANJUMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 granjump_benchmark(bench_measure measure_benchmark.cpp)

@@ -192,8 +192,11 @@ void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols
     throw InputError(fmt::format("rank correlation of {} inputs needs groups of at least {} samples, got {}", m, m + 2, n));
   Rng rng = make_rng(group_seed(seed, stream_iman_conover, group));
   // van der Waerden scores Phi^-1(i/(n+1)); column c holds score rank_c[i] in row i, rank_c a random permutation.
-  std::vector<double> scores(n);
-  for (std::size_t i = 0; i < n; ++i) scores[i] = gsl_cdf_ugaussian_Pinv((i + 1.0) / (n + 1.0));
+  thread_local std::vector<double> scores;  // depend on n only: computed once per group size and thread
+  if (scores.size() != n) {
+    scores.resize(n);
+    for (std::size_t i = 0; i < n; ++i) scores[i] = gsl_cdf_ugaussian_Pinv((i + 1.0) / (n + 1.0));
+  }
   Eigen::MatrixXd S(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
   std::vector<std::uint32_t> rank0(n);
   std::iota(rank0.begin(), rank0.end(), 0u);
