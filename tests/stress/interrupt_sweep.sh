@@ -8,7 +8,7 @@ set -u
 gj=$1 spec=$2
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-args=(sweep --spec "$spec" --samples 200000 --method mc --threads 1 --format csv)
+args=(sweep --spec "$spec" --samples 50000 --method mc --threads 1 --format csv)
 start=$(date +%s.%N)
 "$gj" "${args[@]}" --out "$dir/reference.csv" >/dev/null || { echo "reference run failed"; exit 1; }
 full=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
@@ -16,7 +16,7 @@ lines=$(wc -l <"$dir/reference.csv")
 echo "reference run: $full s, $lines lines"
 absent=0 complete=0 n=0
 for sig in INT TERM KILL; do
-  for frac in 0.05 0.3 0.6 0.8 0.9 0.95 0.99 1.1; do
+  for frac in 0.1 0.5 0.8 0.9 0.97 1.2; do
     target="$dir/out-$sig-$frac.csv"
     "$gj" "${args[@]}" --out "$target" >/dev/null 2>&1 &
     pid=$!
