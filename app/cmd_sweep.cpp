@@ -29,11 +29,14 @@ ProgressFn progress_bar() {
   if (!isatty(fileno(stderr))) return {};
   const auto start = std::chrono::steady_clock::now();
   auto shown = std::make_shared<bool>(false);
-  return [start, shown](double f) {
+  auto last = std::make_shared<int>(-1);
+  return [start, shown, last](double f) {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (t < 1.0 && !*shown) return;
     if (f >= 1.0 && !*shown) return;
     *shown = true;
+    if (static_cast<int>(100 * f) == *last) return;
+    *last = static_cast<int>(100 * f);
     const int width = 40, filled = static_cast<int>(f * width);
     fmt::print(stderr, "\rsweep [{}{}] {:3.0f} % {:.1f} s", std::string(static_cast<std::size_t>(filled), '#'),
                std::string(static_cast<std::size_t>(width - filled), ' '), 100 * f, t);
