@@ -89,7 +89,7 @@ granjump_cli_test(simulate_unknown_key 2 "unknown key 'grains.diameter'" simulat
 granjump_cli_test(simulate_bad_fidelity 2 "'scene.fidelity' = 'ultra'"
   simulate --scene ${EX}/scenes/uniform-chute-2d.toml --fidelity ultra)
 granjump_cli_test(simulate_jump_quick 0 "verdict: steady"
-  simulate --scene ${EX}/scenes/jump-2d-h10.toml --fidelity quick --threads 2
+  simulate --scene ${EX}/scenes/jump-2d-h10.toml --fidelity quick --threads 1
   --snapshots ${CMAKE_CURRENT_BINARY_DIR}/dem-jump-quick --flux-csv ${CMAKE_CURRENT_BINARY_DIR}/dem-jump-quick.csv)
 
 # Validation and calibration (manuals/validation.md). synthetic-2d.csv: 30 cases drawn from the law with
