@@ -16,6 +16,7 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(cli)
 add_subdirectory(install)
+add_subdirectory(peers)     # issue 7: LAMMPS equivalence under MPI
 add_subdirectory(stress)    # issue 8: edge-of-physics stress, interrupted writes, bad input
 add_subdirectory(property)  # issue 8: monotonicity and scale invariance
 if(GRANJUMP_FUZZ)
