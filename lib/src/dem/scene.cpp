@@ -218,6 +218,16 @@ Scene load_scene(const fs::path& file, const std::string& fidelity_override) {
   }
   if (s.output.snapshots > 0 && s.output.snapshot_dir.empty()) s.output.snapshots = 0;
   apply_fidelity(s, fidelity_override.empty() ? s.fidelity : fidelity_override);
+  {
+    const double r_min = 0.5 * s.grains.d_m * (1.0 - s.grains.size_spread);
+    const double m_min = s.grains.rho_p * 4.0 / 3.0 * pi * r_min * r_min * r_min;
+    const double tc = binary_contact_time_s(s);
+    if (!(m_min > 0) || !std::isfinite(m_min) || !(tc > 0) || !std::isfinite(tc))
+      throw InputError(fmt::format("{}: keys 'grains.d_m' = {} m, 'grains.rho_p' = {} kg/m^3 and the stiffness "
+                                   "give a smallest-grain mass of {} kg and a binary contact time of {}; expected "
+                                   "both finite and > 0", where, s.grains.d_m, s.grains.rho_p, m_min,
+                                   std::isfinite(tc) ? fmt::format("{} s", tc) : std::string("no finite value")));
+  }
   return s;
 }
 
