@@ -56,12 +56,8 @@ void register_validate(CLI::App& app) {
     }
     fmt::print("{}", run.report());
     if (opt->table.empty()) fmt::print("results written to {}/ (results.csv, predictions.csv, validation.json)\n", opt->results);
-    if (any_fact_failed(run.facts)) {
-      fmt::print(stderr, "granjump: validate: at least one checked paper fact FAILED (exit code 4)\n");
-      std::fflush(stdout);
-      std::fflush(stderr);
-      std::exit(4);
-    }
+    if (any_fact_failed(run.facts))
+      throw CheckFailedError("validate: at least one checked paper fact FAILED (exit code 4)");
   });
 }
 

@@ -1,5 +1,6 @@
 // granjump: the command-line front end. Parses (CLI11), calls the library, prints (fmt).
-// Exit codes: 0 ok, 1 internal/numerical error, 2 bad input or usage, 3 no physical solution.
+// Exit codes: 0 ok, 1 internal/numerical error, 2 bad input or usage, 3 no physical solution,
+// 4 a requested check failed (validate).
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -42,6 +43,9 @@ int main(int argc, char** argv) {
   } catch (const granjump::NoJumpError& e) {
     fmt::print(stderr, "granjump: {}\n", e.what());
     return static_cast<int>(ExitCode::no_solution);
+  } catch (const granjump::CheckFailedError& e) {
+    fmt::print(stderr, "granjump: {}\n", e.what());
+    return static_cast<int>(ExitCode::check_failed);
   } catch (const granjump::NumericalError& e) {
     fmt::print(stderr, "granjump: numerical error: {}\n", e.what());
     return static_cast<int>(ExitCode::internal);

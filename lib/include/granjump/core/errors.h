@@ -46,7 +46,13 @@ class NumericalError : public std::runtime_error {
   explicit NumericalError(const char* what) : NumericalError(std::string(what)) {}
 };
 
+// The tool ran to completion but a check it was asked to make failed (a paper fact in `validate`): exit 4.
+class CheckFailedError : public std::runtime_error {
+ public:
+  explicit CheckFailedError(const std::string& what) : std::runtime_error(detail::one_line(what)) {}
+};
+
 // Exit codes of the command-line tool, one per error type.
-enum class ExitCode : int { ok = 0, internal = 1, input = 2, no_solution = 3 };
+enum class ExitCode : int { ok = 0, internal = 1, input = 2, no_solution = 3, check_failed = 4 };
 
 }  // namespace granjump
