@@ -1,6 +1,8 @@
 #include "granjump/design/chain.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "granjump/core/flow.h"
 #include "granjump/core/scaling_law.h"
@@ -16,8 +18,28 @@ const char* to_string(DamCriterion c) {
   return "?";
 }
 
+namespace {
+
+// cos and tan of the last slope seen by this thread: a sweep with a fixed slope calls the chain
+// millions of times with the same angle. Exact (the same libm values), so results do not change.
+struct SlopeTrig {
+  bool set = false;
+  std::uint64_t slope_bits = 0;
+  double cos_z = 0, tan_z = 0;
+};
+
+inline const SlopeTrig& slope_trig(double slope_rad) noexcept {
+  thread_local SlopeTrig t;
+  const auto bits = std::bit_cast<std::uint64_t>(slope_rad);
+  if (!t.set || bits != t.slope_bits) t = {true, bits, std::cos(slope_rad), std::tan(slope_rad)};
+  return t;
+}
+
+}  // namespace
+
 ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out) noexcept {
-  const double cos_z = std::cos(in.slope_rad);
+  const SlopeTrig& trig = slope_trig(in.slope_rad);
+  const double cos_z = trig.cos_z;
   const double g_cos = gravity_m_s2 * cos_z;
   // Wave speeds as products of square roots: g h phi underflows for denormal h and overflows for
   // h ~ 1e307 m, while sqrt(g cos) sqrt(h) sqrt(phi) does neither (tests/stress).
@@ -39,7 +61,7 @@ ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, Cha
   out.length_m = out.length_over_h * in.h_m;
 
   out.density_ratio = in.phi_down / in.phi;
-  out.lambda = out.length_over_h * (std::tan(in.slope_rad) - in.mu_eff);
+  out.lambda = out.length_over_h * (trig.tan_z - in.mu_eff);
   const BalanceInput bal{out.froude_classic * out.froude_classic, out.density_ratio, out.lambda, in.k};
   out.balance = solve_augmented_belanger(bal);
   out.height_ratio_classic = classic_belanger_height_ratio(out.froude_classic);

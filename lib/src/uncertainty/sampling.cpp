@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <fmt/format.h>
 #include <memory>
 #include <numeric>
@@ -182,6 +183,43 @@ void sort_unit_values(const double* u, std::size_t n, std::vector<double>& out, 
     std::sort(out.begin() + start[k], out.begin() + start[k + 1]);
 }
 
+// The order of keys[0, n) as std::sort of (key, index) pairs gives it (ascending key, ties by ascending
+// index), by a stable LSD radix sort on the keys' order-preserving 64-bit images: linear time.
+void argsort_keys(const double* keys, std::size_t n, std::vector<std::uint32_t>& order,
+                  std::vector<std::uint64_t>& bits, std::vector<std::uint64_t>& bits_tmp,
+                  std::vector<std::uint32_t>& order_tmp) {
+  constexpr int radix_bits = 11, passes = 6;  // 6 x 11 >= 64 bits
+  constexpr std::size_t buckets = std::size_t{1} << radix_bits;
+  bits.resize(n), bits_tmp.resize(n), order.resize(n), order_tmp.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t b;
+    const double k = keys[i] + 0.0;  // -0 -> +0: they compare equal
+    std::memcpy(&b, &k, sizeof b);
+    bits[i] = (b >> 63) ? ~b : (b | 0x8000000000000000ull);  // IEEE order -> unsigned order
+    order[i] = static_cast<std::uint32_t>(i);
+  }
+  std::vector<std::uint32_t> count(buckets * passes, 0u);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int p = 0; p < passes; ++p) ++count[static_cast<std::size_t>(p) * buckets + ((bits[i] >> (p * radix_bits)) & (buckets - 1))];
+  for (int p = 0; p < passes; ++p) {
+    std::uint32_t* c = count.data() + static_cast<std::size_t>(p) * buckets;
+    if (c[(bits[0] >> (p * radix_bits)) & (buckets - 1)] == n) continue;  // every key has the same digit
+    std::uint32_t acc = 0;
+    for (std::size_t k = 0; k < buckets; ++k) {
+      const std::uint32_t v = c[k];
+      c[k] = acc;
+      acc += v;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t dst = c[(bits[i] >> (p * radix_bits)) & (buckets - 1)]++;
+      bits_tmp[dst] = bits[i];
+      order_tmp[dst] = order[i];
+    }
+    bits.swap(bits_tmp);
+    order.swap(order_tmp);
+  }
+}
+
 }  // namespace
 
 void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols,
@@ -221,8 +259,8 @@ void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols
   const Eigen::MatrixXd T = S * M.transpose();
   // Rearrange each column's values into the rank order of T's column. M is lower triangular with
   // M00 > 0, so T's first column is a multiple of S's: its order is the inverse of rank0, no sort needed.
-  std::vector<std::uint32_t> order(n);
-  std::vector<std::pair<double, std::uint32_t>> keyed(n);
+  std::vector<std::uint32_t> order(n), order_tmp;
+  std::vector<std::uint64_t> bits, bits_tmp;
   std::vector<double> sorted(n);
   std::vector<std::uint32_t> bucket_start(n + 1);
   for (std::size_t c = 0; c < m; ++c) {
@@ -230,10 +268,7 @@ void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols
     if (c == 0) {
       for (std::size_t i = 0; i < n; ++i) order[rank0[i]] = static_cast<std::uint32_t>(i);
     } else {
-      const auto cc = static_cast<Eigen::Index>(c);
-      for (std::size_t i = 0; i < n; ++i) keyed[i] = {T(static_cast<Eigen::Index>(i), cc), static_cast<std::uint32_t>(i)};
-      std::sort(keyed.begin(), keyed.end());
-      for (std::size_t k = 0; k < n; ++k) order[k] = keyed[k].second;
+      argsort_keys(T.col(static_cast<Eigen::Index>(c)).data(), n, order, bits, bits_tmp, order_tmp);
     }
     sort_unit_values(uc, n, sorted, bucket_start);
     for (std::size_t k = 0; k < n; ++k) uc[order[k]] = sorted[k];

@@ -10,28 +10,31 @@ namespace granjump {
 
 namespace {
 
-// Places the order statistics of sorted distinct ranks r[lo_r, hi_r) within values[first, last).
-void select_nested(std::vector<double>& v, std::size_t first, std::size_t last, const std::vector<std::size_t>& r,
+// Places the order statistics of sorted distinct ranks r[lo_r, hi_r) within v[first, last).
+void select_nested(double* v, std::size_t first, std::size_t last, const std::vector<std::size_t>& r,
                    std::size_t lo_r, std::size_t hi_r) {
   if (lo_r >= hi_r || first >= last) return;
   const std::size_t mid = lo_r + (hi_r - lo_r) / 2, k = r[mid];
-  std::nth_element(v.begin() + static_cast<std::ptrdiff_t>(first), v.begin() + static_cast<std::ptrdiff_t>(k),
-                   v.begin() + static_cast<std::ptrdiff_t>(last));
+  std::nth_element(v + first, v + k, v + last);
   select_nested(v, first, k, r, lo_r, mid);
   select_nested(v, k + 1, last, r, mid + 1, hi_r);
 }
 
 }  // namespace
 
-std::vector<double> select_order_statistics(std::vector<double>& values, const std::vector<std::size_t>& ranks) {
+std::vector<double> select_order_statistics(double* values, std::size_t n, const std::vector<std::size_t>& ranks) {
   std::vector<std::size_t> sorted(ranks);
   std::sort(sorted.begin(), sorted.end());
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
-  select_nested(values, 0, values.size(), sorted, 0, sorted.size());
+  select_nested(values, 0, n, sorted, 0, sorted.size());
   std::vector<double> out;
   out.reserve(ranks.size());
   for (std::size_t k : ranks) out.push_back(values[k]);
   return out;
+}
+
+std::vector<double> select_order_statistics(std::vector<double>& values, const std::vector<std::size_t>& ranks) {
+  return select_order_statistics(values.data(), values.size(), ranks);
 }
 
 std::size_t quantile_rank(std::size_t n, double p) {

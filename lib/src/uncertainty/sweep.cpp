@@ -36,16 +36,6 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 bool replicated(const SweepSettings& s) { return s.sampling.method != SamplingMethod::mc; }
 
-// Valid values of output column `col` in [first, last).
-std::vector<double> valid_values(const SampleTable& t, std::size_t col, std::size_t first, std::size_t last) {
-  std::vector<double> v;
-  v.reserve(last - first);
-  const double* x = t.outputs[col].data();
-  for (std::size_t i = first; i < last; ++i)
-    if (t.status[i] == 0) v.push_back(x[i]);
-  return v;
-}
-
 struct OutputWork {
   OutputSummary summary;
   double level_lo = 0, level_hi = 0;  // q_0.001, q_0.999 (exceedance range)
@@ -56,10 +46,38 @@ OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings&
   OutputSummary& r = w.summary;
   r.output = out;
   const auto col = static_cast<std::size_t>(out);
-  std::vector<double> v = valid_values(t, col, 0, t.size);
+  // One copy of the valid values, replicate by replicate in sample order (seg[g] = start of group g).
+  const auto& off = t.replicate_offsets;
+  const std::size_t reps = off.size() - 1;
+  std::vector<double> v;
+  v.reserve(t.size);
+  std::vector<std::size_t> seg{0};
+  {
+    const double* x = t.outputs[col].data();
+    const std::uint8_t* st = t.status.data();
+    for (std::size_t g = 0; g < reps; ++g) {
+      for (std::size_t i = off[g]; i < off[g + 1]; ++i)
+        if (st[i] == 0) v.push_back(x[i]);
+      seg.push_back(v.size());
+    }
+  }
   const std::size_t n = v.size();
   const auto [mean, sd] = mean_and_sd(v.data(), n);
   r.mean = mean, r.sd = sd;
+  // Replicated designs: the R replicate estimates, selected inside each replicate's own segment of v
+  // (that permutes values only within segments, so the pooled order statistics below are unchanged).
+  std::vector<double> means;
+  std::vector<std::vector<double>> qs(s.quantiles.size());
+  if (replicated(s))
+    for (std::size_t g = 0; g < reps; ++g) {
+      const std::size_t first = seg[g], ng = seg[g + 1] - first;
+      if (ng == 0) continue;
+      means.push_back(mean_and_sd(v.data() + first, ng).first);
+      std::vector<std::size_t> rr;
+      for (double p : s.quantiles) rr.push_back(quantile_rank(ng, p));
+      const std::vector<double> ro = select_order_statistics(v.data() + first, ng, rr);
+      for (std::size_t i = 0; i < ro.size(); ++i) qs[i].push_back(ro[i]);
+    }
   const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
   r.min = *mn, r.max = *mx;
   std::vector<std::size_t> ranks;
@@ -89,19 +107,6 @@ OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings&
     return w;
   }
   // Replicated designs: the spread of the R replicate estimates.
-  const auto& off = t.replicate_offsets;
-  const std::size_t reps = off.size() - 1;
-  std::vector<double> means;
-  std::vector<std::vector<double>> qs(s.quantiles.size());
-  for (std::size_t g = 0; g < reps; ++g) {
-    std::vector<double> rv = valid_values(t, col, off[g], off[g + 1]);
-    if (rv.empty()) continue;
-    means.push_back(mean_and_sd(rv.data(), rv.size()).first);
-    std::vector<std::size_t> rr;
-    for (double p : s.quantiles) rr.push_back(quantile_rank(rv.size(), p));
-    const std::vector<double> ro = select_order_statistics(rv, rr);
-    for (std::size_t i = 0; i < ro.size(); ++i) qs[i].push_back(ro[i]);
-  }
   r.mean_interval = replicate_interval(means, mean, s.confidence);
   for (std::size_t i = 0; i < qs.size(); ++i) r.quantiles[i].interval = replicate_interval(qs[i], r.quantiles[i].value, s.confidence);
   return w;
@@ -109,26 +114,40 @@ OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings&
 
 // P(required height > H) for every level of `levels` (ascending), with intervals.
 std::vector<ProbabilityEstimate> exceedance(const SampleTable& t, const std::vector<double>& levels,
-                                            const SweepSettings& s) {
+                                            const SweepSettings& s, int threads) {
   const auto col = static_cast<std::size_t>(SweepOutput::required_height_m);
   const auto& off = t.replicate_offsets;
   const std::size_t reps = off.size() - 1, m = levels.size();
   // counts[g][j] = samples of group g with x > levels[j]; valid[g] = valid samples of group g.
   std::vector<std::vector<std::size_t>> counts(reps, std::vector<std::size_t>(m + 1, 0));
   std::vector<std::size_t> valid(reps, 0);
-  for (std::size_t g = 0; g < reps; ++g) {
-    std::vector<std::size_t> below(m + 1, 0);  // below[j]: samples with exactly j levels < x
-    const double* x = t.outputs[col].data();
-    for (std::size_t i = off[g]; i < off[g + 1]; ++i) {
-      if (t.status[i] != 0) continue;
-      ++valid[g];
-      ++below[static_cast<std::size_t>(std::lower_bound(levels.begin(), levels.end(), x[i]) - levels.begin())];
-    }
+  // Chunks of at most `chunk` samples inside one group, counted in parallel; integer counts, so the
+  // sums do not depend on the thread count.
+  constexpr std::size_t chunk = std::size_t{1} << 16;
+  std::vector<std::pair<std::size_t, std::size_t>> chunks;  // (group, first sample)
+  for (std::size_t g = 0; g < reps; ++g)
+    for (std::size_t i = off[g]; i < off[g + 1]; i += chunk) chunks.emplace_back(g, i);
+  std::vector<std::vector<std::size_t>> below(chunks.size());  // below[c][j]: samples with exactly j levels < x
+  const double* x = t.outputs[col].data();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    const auto [g, first] = chunks[c];
+    const std::size_t last = std::min(first + chunk, off[g + 1]);
+    std::vector<std::size_t> b(m + 2, 0);  // b[m + 1]: invalid samples
+    for (std::size_t i = first; i < last; ++i)
+      ++b[t.status[i] != 0 ? m + 1
+                           : static_cast<std::size_t>(std::lower_bound(levels.begin(), levels.end(), x[i]) - levels.begin())];
+    below[c] = std::move(b);
+  }
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    const std::size_t g = chunks[c].first;
+    const std::vector<std::size_t>& b = below[c];
+    for (std::size_t j = 0; j <= m; ++j) valid[g] += b[j];
     // x > levels[j] <=> more than j levels are below x.
     std::size_t acc = 0;
     for (std::size_t j = m; j-- > 0;) {
-      acc += below[j + 1];
-      counts[g][j] = acc;
+      acc += b[j + 1];
+      counts[g][j] += acc;
     }
   }
   std::size_t n_valid = 0;
@@ -210,8 +229,8 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepSettings& settings, cons
   const int m = std::max(2, settings.exceedance_points);
   for (int j = 0; j < m; ++j) levels.push_back(hw.level_lo + (hw.level_hi - hw.level_lo) * j / (m - 1.0));
   levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
-  r.exceedance = exceedance(r.table, levels, settings);
-  if (settings.dam_height_m) r.overflow = exceedance(r.table, {*settings.dam_height_m}, settings).front();
+  r.exceedance = exceedance(r.table, levels, settings, r.threads);
+  if (settings.dam_height_m) r.overflow = exceedance(r.table, {*settings.dam_height_m}, settings, r.threads).front();
   r.seconds_statistics = seconds_since(t1);
 
   if (settings.sensitivity) {

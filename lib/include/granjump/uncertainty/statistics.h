@@ -20,6 +20,8 @@ struct Interval {
 // The order statistics of `values` at the 0-based ranks `ranks` (any order, duplicates allowed);
 // `values` is reordered. Returns one value per rank, in the order of `ranks`.
 std::vector<double> select_order_statistics(std::vector<double>& values, const std::vector<std::size_t>& ranks);
+// The same on values[0, n), reordered in place.
+std::vector<double> select_order_statistics(double* values, std::size_t n, const std::vector<std::size_t>& ranks);
 
 // 0-based rank of the p-quantile estimate X_(ceil(n p)) among n values.
 std::size_t quantile_rank(std::size_t n, double p);
