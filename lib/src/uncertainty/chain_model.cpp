@@ -2,6 +2,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <vector>
 
 #include "granjump/core/errors.h"
 #include "granjump/core/flow.h"
@@ -175,30 +176,36 @@ void ChainSweepModel::evaluate(std::size_t n, const double* const* inputs, doubl
   const std::size_t d = slots_.size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   ChainOutput o;
-  for (std::size_t i = 0; i < n; ++i) {
-    ChainInput x = base_;
-    double gamma = base_gamma_;
-    for (std::size_t j = 0; j < d; ++j) {
-      const double v = inputs[j][i];
-      switch (slots_[j]) {
-        case Slot::h: x.h_m = v; break;
-        case Slot::u: x.u_m_s = v; break;
-        case Slot::phi: x.phi = v; break;
-        case Slot::slope_deg: x.slope_rad = v * (pi / 180.0); break;
-        case Slot::d: x.d_m = v; break;
-        case Slot::phi_down: x.phi_down = v; break;
-        case Slot::mu_b:
-          if (mu_eff_follows_mu_b_) x.mu_eff = v;  // mu_eff defaults to mu_b, as in `size`
-          break;
-        case Slot::mu_eff: x.mu_eff = v; break;
-        case Slot::k: x.k = v; break;
-        case Slot::rho_p: x.rho_p_kg_m3 = v; break;
-        case Slot::snow_depth: x.snow_depth_m = v; break;
-        case Slot::freeboard: x.freeboard_m = v; break;
-        case Slot::runup_lambda: x.runup_lambda = v; break;
-        case Slot::gamma: gamma = v; break;
-      }
+  // The inputs of the block, assembled column by column (one dispatch on the slot per column).
+  thread_local std::vector<ChainInput> xs;
+  thread_local std::vector<double> gammas;
+  xs.assign(n, base_);
+  gammas.assign(n, base_gamma_);
+  for (std::size_t j = 0; j < d; ++j) {
+    const double* v = inputs[j];
+    switch (slots_[j]) {
+      case Slot::h: for (std::size_t i = 0; i < n; ++i) xs[i].h_m = v[i]; break;
+      case Slot::u: for (std::size_t i = 0; i < n; ++i) xs[i].u_m_s = v[i]; break;
+      case Slot::phi: for (std::size_t i = 0; i < n; ++i) xs[i].phi = v[i]; break;
+      case Slot::slope_deg: for (std::size_t i = 0; i < n; ++i) xs[i].slope_rad = v[i] * (pi / 180.0); break;
+      case Slot::d: for (std::size_t i = 0; i < n; ++i) xs[i].d_m = v[i]; break;
+      case Slot::phi_down: for (std::size_t i = 0; i < n; ++i) xs[i].phi_down = v[i]; break;
+      case Slot::mu_b:
+        if (mu_eff_follows_mu_b_)  // mu_eff defaults to mu_b, as in `size`
+          for (std::size_t i = 0; i < n; ++i) xs[i].mu_eff = v[i];
+        break;
+      case Slot::mu_eff: for (std::size_t i = 0; i < n; ++i) xs[i].mu_eff = v[i]; break;
+      case Slot::k: for (std::size_t i = 0; i < n; ++i) xs[i].k = v[i]; break;
+      case Slot::rho_p: for (std::size_t i = 0; i < n; ++i) xs[i].rho_p_kg_m3 = v[i]; break;
+      case Slot::snow_depth: for (std::size_t i = 0; i < n; ++i) xs[i].snow_depth_m = v[i]; break;
+      case Slot::freeboard: for (std::size_t i = 0; i < n; ++i) xs[i].freeboard_m = v[i]; break;
+      case Slot::runup_lambda: for (std::size_t i = 0; i < n; ++i) xs[i].runup_lambda = v[i]; break;
+      case Slot::gamma: for (std::size_t i = 0; i < n; ++i) gammas[i] = v[i]; break;
     }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const ChainInput& x = xs[i];
+    const double gamma = gammas[i];
     SampleCause cause = check(x, gamma);
     if (cause == SampleCause::valid) {
       // gamma uncertain: beta fixed, alpha = gamma / beta (gamma = alpha beta, sec. 4.2).
