@@ -245,7 +245,11 @@ TEST(DemInvariants, MomentumConservedInPeriodicBox) {
     c.length_x_m = 0.5;
     c.width_y_m = 0.3;
     c.dt_s = 1e-4;
-    Engine eng(c, random_gas(dim, dim == Dimension::two_d ? 60 : 150, 0.5, 0.3, 3));
+    // No base here, but the engine's lost-grain guard still stops a grain below z = -d: start the gas
+    // 2 m up so no grain (|v| ~ 1 m/s for 0.5 s) can drift that far, whatever the compiler's rounding.
+    GrainState gas = random_gas(dim, dim == Dimension::two_d ? 60 : 150, 0.5, 0.3, 3);
+    for (auto& z : gas.z) z += 2.0;
+    Engine eng(c, gas);
     auto momentum = [&](double& px, double& py, double& pz) {
       const auto& g = eng.grains();
       px = py = pz = 0;
