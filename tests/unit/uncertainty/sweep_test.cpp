@@ -182,10 +182,14 @@ TEST(Sweep, MalformedSpecsAreRejectedWithTheKeyNamed) {
   for (const auto& [extra, message] : cases) {
     std::string text = catching_dam;
     // Replace a key of the base case when the extra text sets it again (TOML forbids duplicates).
-    for (const char* key : {"h = 1.2\n", "u = 14.0\n"})
-      if (std::string(extra).find(std::string(key).substr(0, 4)) == 0 ||
-          std::string(extra).find("\n" + std::string(key).substr(0, 4)) != std::string::npos)
+    // (Built with += rather than "\n" + std::string: GCC 12 warns falsely, -Wrestrict, on the latter.)
+    for (const char* key : {"h = 1.2\n", "u = 14.0\n"}) {
+      const std::string ex(extra), prefix(key, 4);
+      std::string line_prefix = "\n";
+      line_prefix += prefix;
+      if (ex.find(prefix) == 0 || ex.find(line_prefix) != std::string::npos)
         text.erase(text.find(key), std::string(key).size());
+    }
     const auto file = write_spec("bad" + std::to_string(i++), text + extra);
     try {
       run_sweep(read_sweep_spec(file), settings(SamplingMethod::mc, 100));
