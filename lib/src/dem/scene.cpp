@@ -1,3 +1,4 @@
+#include "../core/toml_input.h"
 #include "granjump/dem/scene.h"
 
 #include <cmath>
@@ -157,14 +158,7 @@ std::vector<Key> scene_keys(Scene& s) {
 Scene load_scene(const fs::path& file) { return load_scene(file, ""); }
 
 Scene load_scene(const fs::path& file, const std::string& fidelity_override) {
-  if (!fs::exists(file)) throw InputError(fmt::format("--scene: no such file '{}'", file.string()));
-  toml::table t;
-  try {
-    t = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file.string(), e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
+  const toml::table t = granjump::detail::parse_toml_input(file, "--scene");
   Scene s;
   s.source = file;
   const std::string where = file.string();

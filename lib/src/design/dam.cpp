@@ -1,3 +1,4 @@
+#include "../core/toml_input.h"
 #include "granjump/design/dam.h"
 
 #include <cmath>
@@ -33,14 +34,7 @@ const std::vector<DesignField>& design_fields() {
 }
 
 DesignCase read_case_file(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) throw InputError(fmt::format("--case: no such file '{}'", file.string()));
-  toml::table t;
-  try {
-    t = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file.string(), e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
+  const toml::table t = granjump::detail::parse_toml_input(file, "--case");
   DesignCase c;
   const std::string where = file.string();
   for (const auto& [key_node, node] : t) {

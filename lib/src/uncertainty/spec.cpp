@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <set>
 
+#include "../core/toml_input.h"
 #include "granjump/core/errors.h"
 #include "granjump/design/dam.h"
 #include "granjump/uncertainty/sweep.h"
@@ -97,14 +98,7 @@ Distribution read_distribution(const toml::table& t, const std::string& where) {
 }  // namespace
 
 SweepSpec read_sweep_spec(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) throw InputError(fmt::format("--spec: no such file '{}'", file.string()));
-  toml::table t;
-  try {
-    t = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file.string(), e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
+  const toml::table t = granjump::detail::parse_toml_input(file, "--spec");
   SweepSpec s;
   s.source = file.string();
   const std::string f = file.string();
