@@ -99,8 +99,8 @@ drift_max_over_d = 3.0
 drift_window_s = 3.0
 long_window_s = 3.0
 long_tolerance = 0.15
-max_time_s = 40.0
-bore_timeout_s = 20.0
+max_time_s = 120.0        # near-critical jumps settle slowly (40 s timed out three of them)
+bore_timeout_s = 40.0
 
 [output]
 snapshot_dir = "{c['name']}-snapshots"
