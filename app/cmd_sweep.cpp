@@ -53,7 +53,7 @@ void register_sweep(CLI::App& app) {
                                               "outputs (quantiles, exceedance, Sobol indices)");
   sub->add_option("--spec", o->spec, "TOML spec: every input of `size` as a number or a distribution")->required();
   sub->add_option("--method", o->method, "mc (default), lhs or qmc")->check(CLI::IsMember({"mc", "lhs", "qmc"}));
-  sub->add_option("--sequence", o->sequence, "qmc sequence: sobol (default, digital shift) or halton (random shift)")
+  sub->add_option("--sequence", o->sequence, "qmc sequence: sobol (default, linear matrix scramble + digital shift) or halton (random shift)")
       ->check(CLI::IsMember({"sobol", "halton"}));
   sub->add_option("--samples", o->samples, "number of samples N (default 100000)");
   sub->add_option("--seed", o->seed, "random seed (default 1); results are bit-identical for a seed");

@@ -27,7 +27,7 @@ std::vector<std::filesystem::path> write_sweep_plots(const SweepResult& r, const
   fs::create_directories(dir, ec);
   if (ec) throw InputError(fmt::format("--plot {}: cannot create the directory: {}", dir.string(), ec.message()));
   const auto col = static_cast<std::size_t>(SweepOutput::required_height_m);
-  const std::vector<double>& x = r.table.outputs[col];
+  const SampleColumn& x = r.table.outputs[col];
 
   // Histogram of the required height between its 0.1 % and 99.9 % quantiles (outside: counted at the ends).
   const double lo = r.exceedance.front().level_m, hi = r.exceedance.back().level_m;

@@ -5,6 +5,9 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <omp.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -89,7 +92,58 @@ unsigned long group_seed(std::uint64_t seed, std::uint32_t stream, std::size_t g
   return static_cast<std::uint32_t>(base + static_cast<std::uint64_t>(group) * 0x9E3779B1ull);
 }
 
+namespace {
+constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;  // x86-64 and arm64 transparent huge page
+}
+
+void* allocate_sample_storage(std::size_t bytes) {
+  if (bytes < 2 * huge_page_bytes) return ::operator new(bytes);
+  const std::size_t rounded = (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+  void* p = ::operator new(rounded, std::align_val_t{huge_page_bytes});
+#if defined(MADV_HUGEPAGE)
+  madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without THP the pages are simply 4 KiB
+#endif
+  return p;
+}
+
+void free_sample_storage(void* p, std::size_t bytes) noexcept {
+  if (bytes < 2 * huge_page_bytes) ::operator delete(p);
+  else ::operator delete(p, std::align_val_t{huge_page_bytes});
+}
+
 double normal_score_correlation(double rank_correlation) { return 2.0 * std::sin(pi * rank_correlation / 6.0); }
+
+namespace {
+
+// Per column: the 30 columns of a random lower-triangular unit-diagonal GF(2) matrix (column c, the
+// input digit of weight 2^-(c+1), sits at bit 29 - c and has random bits only below it), turned into
+// four byte tables (the map is linear: y(k) = T0[k & 255] ^ T1[byte 1] ^ T2[byte 2] ^ T3[byte 3]),
+// then the 30-bit digital shift; 5 x 256 words per column.
+std::vector<std::uint32_t> linear_scramble_tables(gsl_rng* rng, std::size_t dims) {
+  std::vector<std::uint32_t> out(dims * 5 * 256, 0u);
+  for (std::size_t j = 0; j < dims; ++j) {
+    std::uint32_t column[30];
+    for (int c = 0; c < 30; ++c) {
+      const int bit = 29 - c;
+      const auto below = static_cast<std::uint32_t>((std::uint64_t{1} << bit) - 1);
+      column[c] = (std::uint32_t{1} << bit) | (static_cast<std::uint32_t>(gsl_rng_get(rng)) & below);
+    }
+    std::uint32_t* t = out.data() + j * 5 * 256;
+    for (int byte = 0; byte < 4; ++byte)
+      for (std::uint32_t v = 0; v < 256; ++v) {
+        std::uint32_t y = 0;
+        for (int b = 0; b < 8; ++b) {
+          const int bit = 8 * byte + b;  // bit of k
+          if (bit < 30 && ((v >> b) & 1u)) y ^= column[29 - bit];
+        }
+        t[byte * 256 + v] = y;
+      }
+    t[4 * 256] = static_cast<std::uint32_t>(gsl_rng_get(rng)) & 0x3FFFFFFFu;
+  }
+  return out;
+}
+
+}  // namespace
 
 UnitSampler::UnitSampler(std::size_t dims, const SamplingOptions& options) : dims_(dims), options_(options) {
   options.validate();
@@ -143,14 +197,22 @@ void UnitSampler::fill(std::size_t g, double* u) const {
     case SamplingMethod::qmc: {
       Rng rng = make_rng(group_seed(options_.seed, stream_qmc_shift, g));
       if (options_.sequence == QmcSequence::sobol) {
-        // GSL's Sobol points are k / 2^30: digital shift = XOR of the 30 bits with a random word per
-        // column, read at the cell midpoint (never 0 or 1).
+        // GSL's Sobol points are k / 2^30 (30 digits). Random linear matrix scramble plus digital
+        // shift (Matousek 1998; Owen 2003, "Variance with alternative scramblings of digital nets"):
+        // y = M k xor e over GF(2), M lower triangular with unit diagonal (output digit c depends on
+        // input digits 1..c only), e a random shift, both fresh per replicate and column. A bijection
+        // of every elementary interval onto another, so the scrambled points stay a (t, m, s)-net;
+        // read at the cell midpoint (never 0 or 1).
+        const std::vector<std::uint32_t> tables = linear_scramble_tables(rng.get(), d);
         constexpr double scale = 1073741824.0;  // 2^30
         for (std::size_t j = 0; j < d; ++j) {
-          const std::uint32_t shift = static_cast<std::uint32_t>(gsl_rng_get(rng.get())) & 0x3FFFFFFFu;
+          const std::uint32_t* t = tables.data() + j * 5 * 256;
+          const std::uint32_t shift = t[4 * 256];
           for (std::size_t i = 0; i < n; ++i) {
             const auto k = static_cast<std::uint32_t>(qmc_base_[i * d + j] * scale);
-            u[j * n + i] = (static_cast<double>(k ^ shift) + 0.5) / scale;
+            const std::uint32_t y = t[k & 255u] ^ t[256 + ((k >> 8) & 255u)] ^ t[512 + ((k >> 16) & 255u)] ^
+                                    t[768 + (k >> 24)] ^ shift;
+            u[j * n + i] = (static_cast<double>(y) + 0.5) / scale;
           }
         }
       } else {
@@ -172,12 +234,13 @@ namespace {
 
 // Sorts n values in (0, 1) into `out`: bucket k = floor(u n), then insertion sort inside the buckets
 // (about one value each for these near-uniform columns: linear time instead of n log n).
-void sort_unit_values(const double* u, std::size_t n, std::vector<double>& out, std::vector<std::uint32_t>& start) {
+void sort_unit_values(const double* u, std::size_t n, std::vector<double>& out, std::vector<std::uint32_t>& start,
+                      std::vector<std::uint32_t>& fill) {
   std::fill(start.begin(), start.end(), 0u);
   auto bucket = [n](double v) { return std::min(n - 1, static_cast<std::size_t>(v * static_cast<double>(n))); };
   for (std::size_t i = 0; i < n; ++i) ++start[bucket(u[i]) + 1];
   for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  fill.assign(start.begin(), start.end() - 1);
   for (std::size_t i = 0; i < n; ++i) out[fill[bucket(u[i])]++] = u[i];
   for (std::size_t k = 0; k < n; ++k)
     std::sort(out.begin() + start[k], out.begin() + start[k + 1]);
@@ -187,7 +250,7 @@ void sort_unit_values(const double* u, std::size_t n, std::vector<double>& out, 
 // index), by a stable LSD radix sort on the keys' order-preserving 64-bit images: linear time.
 void argsort_keys(const double* keys, std::size_t n, std::vector<std::uint32_t>& order,
                   std::vector<std::uint64_t>& bits, std::vector<std::uint64_t>& bits_tmp,
-                  std::vector<std::uint32_t>& order_tmp) {
+                  std::vector<std::uint32_t>& order_tmp, std::vector<std::uint32_t>& count) {
   constexpr int radix_bits = 11, passes = 6;  // 6 x 11 >= 64 bits
   constexpr std::size_t buckets = std::size_t{1} << radix_bits;
   bits.resize(n), bits_tmp.resize(n), order.resize(n), order_tmp.resize(n);
@@ -198,7 +261,7 @@ void argsort_keys(const double* keys, std::size_t n, std::vector<std::uint32_t>&
     bits[i] = (b >> 63) ? ~b : (b | 0x8000000000000000ull);  // IEEE order -> unsigned order
     order[i] = static_cast<std::uint32_t>(i);
   }
-  std::vector<std::uint32_t> count(buckets * passes, 0u);
+  count.assign(buckets * passes, 0u);
   for (std::size_t i = 0; i < n; ++i)
     for (int p = 0; p < passes; ++p) ++count[static_cast<std::size_t>(p) * buckets + ((bits[i] >> (p * radix_bits)) & (buckets - 1))];
   for (int p = 0; p < passes; ++p) {
@@ -235,10 +298,20 @@ void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols
     scores.resize(n);
     for (std::size_t i = 0; i < n; ++i) scores[i] = gsl_cdf_ugaussian_Pinv((i + 1.0) / (n + 1.0));
   }
-  Eigen::MatrixXd S(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
-  std::vector<std::uint32_t> rank0(n);
-  std::iota(rank0.begin(), rank0.end(), 0u);
-  std::vector<std::uint32_t> rank(n);
+  // Scratch space reused by every group of this thread (the groups of a sweep have one or two sizes):
+  // fresh buffers of ~n words per group would be page-faulted in again and again.
+  struct Workspace {
+    Eigen::MatrixXd S, centred, T;
+    std::vector<std::uint32_t> rank0, rank, order, order_tmp, bucket_start, fill, count;
+    std::vector<std::uint64_t> bits, bits_tmp;
+    std::vector<double> sorted;
+  };
+  thread_local Workspace w;
+  Eigen::MatrixXd& S = w.S;
+  S.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
+  std::vector<std::uint32_t>& rank0 = w.rank0;
+  std::vector<std::uint32_t>& rank = w.rank;
+  rank0.resize(n), rank.resize(n);
   for (std::size_t c = 0; c < m; ++c) {
     std::iota(rank.begin(), rank.end(), 0u);
     gsl_ran_shuffle(rng.get(), rank.data(), n, sizeof(std::uint32_t));
@@ -247,7 +320,8 @@ void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols
   }
   // Sample correlation E of the scores, E = P P^T; target C = Q Q^T; T = S (Q P^-1)^T has correlation C.
   const Eigen::RowVectorXd mean = S.colwise().mean();
-  const Eigen::MatrixXd centred = S.rowwise() - mean;
+  Eigen::MatrixXd& centred = w.centred;
+  centred = S.rowwise() - mean;
   Eigen::MatrixXd E = centred.transpose() * centred;
   const Eigen::VectorXd inv_sd = E.diagonal().cwiseSqrt().cwiseInverse();
   E = inv_sd.asDiagonal() * E * inv_sd.asDiagonal();
@@ -256,22 +330,21 @@ void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols
     throw InputError("rank correlation matrix is not positive definite");
   const Eigen::MatrixXd P = p_llt.matrixL(), Q = q_llt.matrixL();
   const Eigen::MatrixXd M = P.triangularView<Eigen::Lower>().solve<Eigen::OnTheRight>(Q);  // Q P^-1, lower
-  const Eigen::MatrixXd T = S * M.transpose();
+  Eigen::MatrixXd& T = w.T;
+  T.noalias() = S * M.transpose();
   // Rearrange each column's values into the rank order of T's column. M is lower triangular with
   // M00 > 0, so T's first column is a multiple of S's: its order is the inverse of rank0, no sort needed.
-  std::vector<std::uint32_t> order(n), order_tmp;
-  std::vector<std::uint64_t> bits, bits_tmp;
-  std::vector<double> sorted(n);
-  std::vector<std::uint32_t> bucket_start(n + 1);
+  std::vector<std::uint32_t>& order = w.order;
+  order.resize(n), w.sorted.resize(n), w.bucket_start.resize(n + 1);
   for (std::size_t c = 0; c < m; ++c) {
     double* uc = u + cols[c] * n;
     if (c == 0) {
       for (std::size_t i = 0; i < n; ++i) order[rank0[i]] = static_cast<std::uint32_t>(i);
     } else {
-      argsort_keys(T.col(static_cast<Eigen::Index>(c)).data(), n, order, bits, bits_tmp, order_tmp);
+      argsort_keys(T.col(static_cast<Eigen::Index>(c)).data(), n, order, w.bits, w.bits_tmp, w.order_tmp, w.count);
     }
-    sort_unit_values(uc, n, sorted, bucket_start);
-    for (std::size_t k = 0; k < n; ++k) uc[order[k]] = sorted[k];
+    sort_unit_values(uc, n, w.sorted, w.bucket_start, w.fill);
+    for (std::size_t k = 0; k < n; ++k) uc[order[k]] = w.sorted[k];
   }
 }
 
@@ -311,9 +384,14 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
 
   SampleTable t;
   t.size = n_total;
-  t.outputs.assign(k_out, std::vector<double>(n_total));
-  t.status.assign(n_total, 0);
-  if (keep_inputs) t.inputs.assign(d, std::vector<double>(n_total));
+  // Uninitialised columns (SampleColumn): every element is written below, by the thread of its group.
+  t.outputs.resize(k_out);
+  for (auto& c : t.outputs) c.resize(n_total);
+  t.status.resize(n_total);
+  if (keep_inputs) {
+    t.inputs.resize(d);
+    for (auto& c : t.inputs) c.resize(n_total);
+  }
   t.replicate_offsets = options.method == SamplingMethod::mc ? std::vector<std::size_t>{0, n_total} : sampler.offsets();
 
   const std::size_t groups = sampler.group_count();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 namespace granjump {
 
@@ -35,6 +36,99 @@ std::vector<double> select_order_statistics(double* values, std::size_t n, const
 
 std::vector<double> select_order_statistics(std::vector<double>& values, const std::vector<std::size_t>& ranks) {
   return select_order_statistics(values.data(), values.size(), ranks);
+}
+
+SegmentedOrderStatistics segmented_order_statistics(const double* x, const std::uint8_t* status,
+                                                    const std::vector<std::size_t>& offsets,
+                                                    const std::vector<std::vector<std::size_t>>& segment_ranks,
+                                                    const std::vector<std::size_t>& pooled_ranks, double min,
+                                                    double max) {
+  const std::size_t segs = offsets.size() - 1;
+  SegmentedOrderStatistics out;
+  out.segment.resize(segs);
+  auto kept = [&](std::size_t i) { return status == nullptr || status[i] == 0; };
+  if (!(std::isfinite(min) && std::isfinite(max) && min <= max)) {
+    // No finite range for the buckets: copy the kept values and select in the copies.
+    std::vector<double> all;
+    for (std::size_t g = 0; g < segs; ++g) {
+      std::vector<double> v;
+      for (std::size_t i = offsets[g]; i < offsets[g + 1]; ++i)
+        if (kept(i)) v.push_back(x[i]);
+      all.insert(all.end(), v.begin(), v.end());
+      if (!segment_ranks[g].empty()) out.segment[g] = select_order_statistics(v, segment_ranks[g]);
+    }
+    if (!pooled_ranks.empty()) out.pooled = select_order_statistics(all, pooled_ranks);
+    return out;
+  }
+  std::size_t longest = 0;
+  for (std::size_t g = 0; g < segs; ++g) longest = std::max(longest, offsets[g + 1] - offsets[g]);
+  // About 4 values per bucket in a segment, at most 2^14 buckets (the histograms stay in cache).
+  const std::size_t buckets = std::clamp<std::size_t>(longest / 4, 64, std::size_t{1} << 14);
+  const double scale = max > min ? static_cast<double>(buckets) / (max - min) : 0.0;
+  // Monotone non-decreasing in v: (v - min) and the product round monotonically, floor is monotone.
+  auto bucket = [&](double v) {
+    const double t = (v - min) * scale;
+    return t < static_cast<double>(buckets) ? static_cast<std::size_t>(t > 0 ? t : 0) : buckets - 1;
+  };
+  std::vector<std::uint32_t> hist(segs * buckets, 0);
+  for (std::size_t g = 0; g < segs; ++g) {
+    std::uint32_t* h = hist.data() + g * buckets;
+    for (std::size_t i = offsets[g]; i < offsets[g + 1]; ++i)
+      if (kept(i)) ++h[bucket(x[i])];
+  }
+  // Where a rank falls: its bucket and the number of values in the buckets below.
+  struct Target {
+    std::size_t bucket, below;
+  };
+  auto locate = [&](const std::vector<std::uint64_t>& counts, std::size_t rank) {
+    std::uint64_t acc = 0;
+    for (std::size_t b = 0; b < buckets; ++b) {
+      if (rank < acc + counts[b]) return Target{b, static_cast<std::size_t>(acc)};
+      acc += counts[b];
+    }
+    throw std::out_of_range("segmented_order_statistics: rank beyond the number of kept values");
+  };
+  std::vector<std::uint64_t> pooled_counts(buckets, 0), counts(buckets);
+  for (std::size_t g = 0; g < segs; ++g)
+    for (std::size_t b = 0; b < buckets; ++b) pooled_counts[b] += hist[g * buckets + b];
+  std::vector<Target> pooled_targets;
+  for (std::size_t r : pooled_ranks) pooled_targets.push_back(locate(pooled_counts, r));
+  // slot[b]: 1 + index of the gather list of bucket b (0: not wanted); pooled and segment lists apart.
+  std::vector<std::uint32_t> pooled_slot(buckets, 0), seg_slot(buckets, 0);
+  std::vector<std::vector<double>> pooled_lists;
+  for (const Target& t : pooled_targets)
+    if (!pooled_slot[t.bucket]) {
+      pooled_lists.emplace_back();
+      pooled_slot[t.bucket] = static_cast<std::uint32_t>(pooled_lists.size());
+    }
+  for (std::size_t g = 0; g < segs; ++g) {
+    const std::uint32_t* h = hist.data() + g * buckets;
+    std::copy(h, h + buckets, counts.begin());
+    std::vector<Target> targets;
+    for (std::size_t r : segment_ranks[g]) targets.push_back(locate(counts, r));
+    std::vector<std::vector<double>> lists;
+    for (const Target& t : targets)
+      if (!seg_slot[t.bucket]) {
+        lists.emplace_back();
+        seg_slot[t.bucket] = static_cast<std::uint32_t>(lists.size());
+      }
+    for (std::size_t i = offsets[g]; i < offsets[g + 1]; ++i) {
+      if (!kept(i)) continue;
+      const std::size_t b = bucket(x[i]);
+      if (const std::uint32_t s = seg_slot[b]) lists[s - 1].push_back(x[i]);
+      if (const std::uint32_t s = pooled_slot[b]) pooled_lists[s - 1].push_back(x[i]);
+    }
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      std::vector<double>& l = lists[seg_slot[targets[k].bucket] - 1];
+      out.segment[g].push_back(select_order_statistics(l, {segment_ranks[g][k] - targets[k].below}).front());
+    }
+    for (const Target& t : targets) seg_slot[t.bucket] = 0;
+  }
+  for (std::size_t k = 0; k < pooled_targets.size(); ++k) {
+    std::vector<double>& l = pooled_lists[pooled_slot[pooled_targets[k].bucket] - 1];
+    out.pooled.push_back(select_order_statistics(l, {pooled_ranks[k] - pooled_targets[k].below}).front());
+  }
+  return out;
 }
 
 std::size_t quantile_rank(std::size_t n, double p) {
@@ -110,12 +204,27 @@ Interval replicate_interval(const std::vector<double>& estimates, double centre,
 
 std::pair<double, double> mean_and_sd(const double* x, std::size_t n) {
   if (n == 0) return {0, 0};
-  // Two passes, sums in long double (accurate for 10^8 values).
-  long double s = 0;
-  for (std::size_t i = 0; i < n; ++i) s += x[i];
-  const double m = static_cast<double>(s / static_cast<long double>(n));
-  long double ss = 0;
-  for (std::size_t i = 0; i < n; ++i) ss += (x[i] - m) * (x[i] - m);
+  // Two passes; each block of 1024 terms summed in double (4 partial sums), the block sums in long
+  // double: the error is that of 1024-term double sums, ~1e-13 relative, for any n (10^8 included).
+  constexpr std::size_t block = 1024;
+  auto block_sum = [&](auto term) {
+    long double total = 0;
+    for (std::size_t b = 0; b < n; b += block) {
+      const std::size_t e = std::min(n, b + block);
+      double p[4] = {0, 0, 0, 0};
+      std::size_t i = b;
+      for (; i + 4 <= e; i += 4)
+        for (int l = 0; l < 4; ++l) p[l] += term(x[i + static_cast<std::size_t>(l)]);
+      for (; i < e; ++i) p[0] += term(x[i]);
+      total += (p[0] + p[1]) + (p[2] + p[3]);
+    }
+    return total;
+  };
+  // Shifted by x[0]: exact for constant data, and no cancellation when the mean is far from zero.
+  const double shift = x[0];
+  const double m = shift + static_cast<double>(block_sum([shift](double v) { return v - shift; }) /
+                                               static_cast<long double>(n));
+  const long double ss = block_sum([m](double v) { return (v - m) * (v - m); });
   return {m, n > 1 ? std::sqrt(static_cast<double>(ss / static_cast<long double>(n - 1))) : 0.0};
 }
 

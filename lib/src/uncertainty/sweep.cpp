@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <iterator>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "granjump/core/atomic_file.h"
@@ -41,45 +42,72 @@ struct OutputWork {
   double level_lo = 0, level_hi = 0;  // q_0.001, q_0.999 (exceedance range)
 };
 
+// Count, sum of (x - shift), min and max of the valid values of x in [first, last); sums of blocks of
+// 256 values in double, the block sums in long double (accurate for any n; exact for constant data).
+struct SegmentMoments {
+  std::size_t n = 0;
+  long double sum = 0;  // of x - shift
+  double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity();
+};
+
+SegmentMoments segment_moments(const double* x, const std::uint8_t* st, std::size_t first, std::size_t last,
+                               double shift) {
+  SegmentMoments m;
+  for (std::size_t b = first; b < last; b += 256) {
+    const std::size_t e = std::min(last, b + 256);
+    double s = 0;
+    for (std::size_t i = b; i < e; ++i)
+      if (st[i] == 0) {
+        ++m.n;
+        s += x[i] - shift;
+        m.min = std::min(m.min, x[i]), m.max = std::max(m.max, x[i]);
+      }
+    m.sum += s;
+  }
+  return m;
+}
+
 OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings& s) {
   OutputWork w;
   OutputSummary& r = w.summary;
   r.output = out;
   const auto col = static_cast<std::size_t>(out);
-  // One copy of the valid values, replicate by replicate in sample order (seg[g] = start of group g).
+  const double* x = t.outputs[col].data();
+  const std::uint8_t* st = t.status.data();
+  // Replicate by replicate (mc: one segment); the column is read in place, never copied or reordered.
   const auto& off = t.replicate_offsets;
   const std::size_t reps = off.size() - 1;
-  std::vector<double> v;
-  v.reserve(t.size);
-  std::vector<std::size_t> seg{0};
-  {
-    const double* x = t.outputs[col].data();
-    const std::uint8_t* st = t.status.data();
-    for (std::size_t g = 0; g < reps; ++g) {
-      for (std::size_t i = off[g]; i < off[g + 1]; ++i)
-        if (st[i] == 0) v.push_back(x[i]);
-      seg.push_back(v.size());
-    }
+  std::vector<SegmentMoments> seg(reps);
+  SegmentMoments all;
+  std::size_t first_valid = 0;
+  while (first_valid < t.size && st[first_valid] != 0) ++first_valid;
+  const double shift = first_valid < t.size ? x[first_valid] : 0.0;  // run_sweep ensures a valid sample
+  for (std::size_t g = 0; g < reps; ++g) {
+    seg[g] = segment_moments(x, st, off[g], off[g + 1], shift);
+    all.n += seg[g].n, all.sum += seg[g].sum;
+    all.min = std::min(all.min, seg[g].min), all.max = std::max(all.max, seg[g].max);
   }
-  const std::size_t n = v.size();
-  const auto [mean, sd] = mean_and_sd(v.data(), n);
-  r.mean = mean, r.sd = sd;
-  // Replicated designs: the R replicate estimates, selected inside each replicate's own segment of v
-  // (that permutes values only within segments, so the pooled order statistics below are unchanged).
-  std::vector<double> means;
-  std::vector<std::vector<double>> qs(s.quantiles.size());
-  if (replicated(s))
-    for (std::size_t g = 0; g < reps; ++g) {
-      const std::size_t first = seg[g], ng = seg[g + 1] - first;
-      if (ng == 0) continue;
-      means.push_back(mean_and_sd(v.data() + first, ng).first);
-      std::vector<std::size_t> rr;
-      for (double p : s.quantiles) rr.push_back(quantile_rank(ng, p));
-      const std::vector<double> ro = select_order_statistics(v.data() + first, ng, rr);
-      for (std::size_t i = 0; i < ro.size(); ++i) qs[i].push_back(ro[i]);
+  const std::size_t n = all.n;
+  r.mean = shift + static_cast<double>(all.sum / static_cast<long double>(n));
+  r.min = all.min, r.max = all.max;
+  {
+    long double ss = 0;
+    for (std::size_t b = 0; b < t.size; b += 256) {
+      const std::size_t e = std::min(t.size, b + 256);
+      double p = 0;
+      for (std::size_t i = b; i < e; ++i)
+        if (st[i] == 0) p += (x[i] - r.mean) * (x[i] - r.mean);
+      ss += p;
     }
-  const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
-  r.min = *mn, r.max = *mx;
+    r.sd = n > 1 ? std::sqrt(static_cast<double>(ss / static_cast<long double>(n - 1))) : 0.0;
+  }
+  // Ranks wanted: per replicate (replicated designs) the quantiles; pooled the quantiles, their
+  // order-statistic interval ranks (mc) and, for the required height, q_0.001 and q_0.999.
+  std::vector<std::vector<std::size_t>> seg_ranks(reps);
+  if (replicated(s))
+    for (std::size_t g = 0; g < reps; ++g)
+      if (seg[g].n > 0)
+        for (double p : s.quantiles) seg_ranks[g].push_back(quantile_rank(seg[g].n, p));
   std::vector<std::size_t> ranks;
   for (double p : s.quantiles) {
     ranks.push_back(quantile_rank(n, p));
@@ -90,24 +118,31 @@ OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings&
   }
   const bool levels = out == SweepOutput::required_height_m;  // the exceedance curve's range
   if (levels) ranks.push_back(quantile_rank(n, 0.001)), ranks.push_back(quantile_rank(n, 0.999));
-  const std::vector<double> os = select_order_statistics(v, ranks);
+  const SegmentedOrderStatistics os = segmented_order_statistics(x, st, off, seg_ranks, ranks, all.min, all.max);
   std::size_t k = 0;
   for (double p : s.quantiles) {
     QuantileEstimate q;
-    q.p = p, q.value = os[k++];
-    if (!replicated(s)) q.interval = {os[k], os[k + 1]}, k += 2;
+    q.p = p, q.value = os.pooled[k++];
+    if (!replicated(s)) q.interval = {os.pooled[k], os.pooled[k + 1]}, k += 2;
     r.quantiles.push_back(q);
   }
-  if (levels) w.level_lo = os[k], w.level_hi = os[k + 1];
+  if (levels) w.level_lo = os.pooled[k], w.level_hi = os.pooled[k + 1];
   if (!replicated(s)) {
-    const double half = n > 1 ? gsl_cdf_tdist_Pinv(0.5 + 0.5 * s.confidence, static_cast<double>(n - 1)) * sd /
+    const double half = n > 1 ? gsl_cdf_tdist_Pinv(0.5 + 0.5 * s.confidence, static_cast<double>(n - 1)) * r.sd /
                                     std::sqrt(static_cast<double>(n))
                               : 0.0;
-    r.mean_interval = {mean - half, mean + half};
+    r.mean_interval = {r.mean - half, r.mean + half};
     return w;
   }
   // Replicated designs: the spread of the R replicate estimates.
-  r.mean_interval = replicate_interval(means, mean, s.confidence);
+  std::vector<double> means;
+  std::vector<std::vector<double>> qs(s.quantiles.size());
+  for (std::size_t g = 0; g < reps; ++g) {
+    if (seg[g].n == 0) continue;
+    means.push_back(shift + static_cast<double>(seg[g].sum / static_cast<long double>(seg[g].n)));
+    for (std::size_t i = 0; i < qs.size(); ++i) qs[i].push_back(os.segment[g][i]);
+  }
+  r.mean_interval = replicate_interval(means, r.mean, s.confidence);
   for (std::size_t i = 0; i < qs.size(); ++i) r.quantiles[i].interval = replicate_interval(qs[i], r.quantiles[i].value, s.confidence);
   return w;
 }
@@ -129,14 +164,26 @@ std::vector<ProbabilityEstimate> exceedance(const SampleTable& t, const std::vec
     for (std::size_t i = off[g]; i < off[g + 1]; i += chunk) chunks.emplace_back(g, i);
   std::vector<std::vector<std::size_t>> below(chunks.size());  // below[c][j]: samples with exactly j levels < x
   const double* x = t.outputs[col].data();
+  const double span = levels.back() - levels.front();
+  const double inv_step = m > 1 && span > 0 ? static_cast<double>(m - 1) / span : 0.0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::size_t c = 0; c < chunks.size(); ++c) {
     const auto [g, first] = chunks[c];
     const std::size_t last = std::min(first + chunk, off[g + 1]);
     std::vector<std::size_t> b(m + 2, 0);  // b[m + 1]: invalid samples
-    for (std::size_t i = first; i < last; ++i)
-      ++b[t.status[i] != 0 ? m + 1
-                           : static_cast<std::size_t>(std::lower_bound(levels.begin(), levels.end(), x[i]) - levels.begin())];
+    for (std::size_t i = first; i < last; ++i) {
+      if (t.status[i] != 0) {
+        ++b[m + 1];
+        continue;
+      }
+      // Number of levels below x (= lower_bound's index): guessed from the even spacing, then made
+      // exact against the levels themselves.
+      const double guess = std::ceil((x[i] - levels.front()) * inv_step);
+      std::size_t j = guess > 0 ? (guess < static_cast<double>(m) ? static_cast<std::size_t>(guess) : m) : 0;
+      while (j > 0 && !(levels[j - 1] < x[i])) --j;
+      while (j < m && levels[j] < x[i]) ++j;
+      ++b[j];
+    }
     below[c] = std::move(b);
   }
   for (std::size_t c = 0; c < chunks.size(); ++c) {
@@ -274,7 +321,7 @@ std::string method_line(const SweepResult& r) {
   const auto& o = r.settings.sampling;
   std::string m = to_string(o.method);
   if (o.method == SamplingMethod::qmc)
-    m += o.sequence == QmcSequence::sobol ? " (Sobol, digital shift)" : " (Halton, random shift)";
+    m += o.sequence == QmcSequence::sobol ? " (Sobol, linear matrix scramble + digital shift)" : " (Halton, random shift)";
   if (o.method != SamplingMethod::mc) m += fmt::format(", {} replicates", o.replicates);
   return m;
 }

@@ -46,7 +46,7 @@ class Ishigami : public SweepModel {
   }
 };
 
-std::vector<double> ranks_of(const std::vector<double>& v) {
+std::vector<double> ranks_of(const SampleColumn& v) {
   std::vector<std::size_t> idx(v.size());
   std::iota(idx.begin(), idx.end(), std::size_t{0});
   std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
@@ -55,7 +55,7 @@ std::vector<double> ranks_of(const std::vector<double>& v) {
   return r;
 }
 
-double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+double spearman(const SampleColumn& a, const SampleColumn& b) {
   const auto ra = ranks_of(a), rb = ranks_of(b);
   const double n = static_cast<double>(a.size()), m = (n - 1) / 2;
   double sab = 0, saa = 0, sbb = 0;

@@ -7,7 +7,8 @@
 // and writes its own slice of the result, so a run is bit-identical for a seed whatever --threads.
 //   mc:  groups of mc_group_size consecutive samples (the Iman-Conover unit when correlated).
 //   lhs: R replicates, each a Latin hypercube of ~N/R points (gsl_ran_shuffle per column).
-//   qmc: R replicates of the first ~N/R points of GSL's Sobol (digital shift, random per replicate)
+//   qmc: R replicates of the first ~N/R points of GSL's Sobol (random linear matrix scramble + digital
+//        shift, fresh per replicate)
 //        or Halton (Cranley-Patterson random shift) sequence.
 // This file knows nothing of dams: a SweepModel maps input vectors to outputs.
 #pragma once
@@ -18,6 +19,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "granjump/uncertainty/distribution.h"
@@ -87,10 +89,40 @@ class SweepModel {
                         std::uint8_t* status) const = 0;
 };
 
+// Storage of the large per-sample columns: a 10^6-sample sweep keeps 5 columns of 8 MB. Allocated
+// without zero-filling (draw_and_evaluate writes every element, from the thread that computes it) and,
+// on Linux, advised to transparent huge pages (MADV_HUGEPAGE), so the table costs a few dozen page
+// faults instead of ten thousand zero-filled 4 KiB ones.
+void* allocate_sample_storage(std::size_t bytes);
+void free_sample_storage(void* p, std::size_t bytes) noexcept;
+
+template <class T>
+struct SampleStorageAllocator {
+  using value_type = T;
+  SampleStorageAllocator() = default;
+  template <class U>
+  SampleStorageAllocator(const SampleStorageAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(allocate_sample_storage(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { free_sample_storage(p, n * sizeof(T)); }
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;  // default-initialisation: no zero fill
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  bool operator==(const SampleStorageAllocator<U>&) const noexcept { return true; }
+};
+
+// One per-sample column (inputs or outputs of a SampleTable).
+using SampleColumn = std::vector<double, SampleStorageAllocator<double>>;
+
 struct SampleTable {
   std::size_t size = 0;
-  std::vector<std::vector<double>> inputs;      // [j][i], filled only when asked (keep_inputs)
-  std::vector<std::vector<double>> outputs;     // [k][i]
+  std::vector<SampleColumn> inputs;             // [j][i], filled only when asked (keep_inputs)
+  std::vector<SampleColumn> outputs;            // [k][i]
   std::vector<std::uint8_t> status;             // [i], 0 = valid
   std::vector<std::size_t> replicate_offsets;   // lhs/qmc: R + 1 offsets of the replicates; mc: {0, N}
 };

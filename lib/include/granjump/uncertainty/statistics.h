@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -22,6 +23,24 @@ struct Interval {
 std::vector<double> select_order_statistics(std::vector<double>& values, const std::vector<std::size_t>& ranks);
 // The same on values[0, n), reordered in place.
 std::vector<double> select_order_statistics(double* values, std::size_t n, const std::vector<std::size_t>& ranks);
+
+// Order statistics of one column cut into segments (the replicates of a design), without moving or
+// copying the column: the values x[i] with status[i] == 0 of each segment [offsets[g], offsets[g+1])
+// are counted into a histogram of equal-width buckets over [min, max] (the bucket index is monotone in
+// x, so bucket b holds exactly the ranks between the counts below it), then only the buckets that hold
+// a wanted rank are gathered and searched by selection. Exact for any data; fast when no bucket holds
+// a large share of the values. `min`, `max`: the smallest and largest kept value.
+//   segment_ranks[g]: 0-based ranks wanted within segment g (among its kept values);
+//   pooled_ranks: 0-based ranks wanted among the kept values of all segments together.
+struct SegmentedOrderStatistics {
+  std::vector<std::vector<double>> segment;  // [g][r]: the value of rank segment_ranks[g][r] of segment g
+  std::vector<double> pooled;                // [r]: the value of rank pooled_ranks[r]
+};
+SegmentedOrderStatistics segmented_order_statistics(const double* x, const std::uint8_t* status,
+                                                    const std::vector<std::size_t>& offsets,
+                                                    const std::vector<std::vector<std::size_t>>& segment_ranks,
+                                                    const std::vector<std::size_t>& pooled_ranks, double min,
+                                                    double max);
 
 // 0-based rank of the p-quantile estimate X_(ceil(n p)) among n values.
 std::size_t quantile_rank(std::size_t n, double p);
