@@ -79,7 +79,7 @@ seed = 1
 
 [run]
 dt_s = {g(dt)}
-settle_steps = 3000
+settle_steps = {round(0.9 / dt * d / 0.04)}        # 0.9 s x d/(4 cm) of settling before the gate opens
 threads = 2
 max_overlap_over_d = 0.5  # the front hits the closed outlet at ~5 m/s (manuals/dem.md)
 

@@ -235,16 +235,19 @@ void apply_fidelity(Scene& s, const std::string& level) {
     return;
   }
   if (level == "quick") {
-    // CI: contacts 2x softer with a sqrt(2)x time step (same dt / contact-time ratio), shorter chute (2/3),
-    // shorter strict windows, a periodic width of 5 d in 3-D, shorter periodic runs.
-    if (s.grains.kn_n_m > 0) s.grains.kn_n_m /= 2.0;
-    else s.grains.E_pa /= 2.0;
-    s.run.dt_s *= std::sqrt(2.0);
+    // Softer contacts at the paper's dt / contact-time ratio: E/2 in 2-D; in 3-D E/10, i.e. the
+    // paper's 2-D stiffness (1e6 Pa at E = 1e7), dt x sqrt(10). Full chute (a shorter one moves the jump
+    // and changed L by a factor 2.4, manuals/validation.md); shorter strict windows; 3-D width 5 d;
+    // shorter periodic runs.
+    const double soften = s.dim == Dimension::three_d ? 10.0 : 2.0;
+    if (s.grains.kn_n_m > 0) s.grains.kn_n_m /= soften;
+    else s.grains.E_pa /= soften;
+    s.run.dt_s *= std::sqrt(soften);
     if (s.kind == SceneKind::periodic_chute) {
       s.run.settle_steps = std::min(s.run.settle_steps, 500L);
       s.run.steps = std::min(s.run.steps, 2000L);
     } else {
-      s.chute_length_m = s.reservoir.width_m + (s.chute_length_m - s.reservoir.width_m) * 2.0 / 3.0;
+      s.run.settle_steps = std::lround(static_cast<double>(s.run.settle_steps) / std::sqrt(soften));  // same settling time
       s.steady.drift_window_s = std::min(s.steady.drift_window_s, 1.5);
       s.steady.long_window_s = std::min(s.steady.long_window_s, 1.5);
     }

@@ -82,6 +82,18 @@ TEST(DemScene, QuickFidelityKeepsTheTimeStepRatio) {
   EXPECT_THROW(apply_fidelity(quick, "ultra"), InputError);
 }
 
+TEST(DemScene, QuickFidelityIn3DUsesThePapers2DStiffness) {
+  Scene paper = load_scene(write_temp("q3.toml", "[scene]\nkind = \"standing_jump\"\ndim = \"3d\"\n[run]\nsettle_steps = 30000\n"));
+  Scene quick = paper;
+  apply_fidelity(quick, "quick");
+  EXPECT_DOUBLE_EQ(quick.grains.E_pa, 1.0e6);  // sec. 2.1: the paper's 2-D E
+  EXPECT_NEAR(binary_contact_time_s(quick) / binary_contact_time_s(paper), std::sqrt(10.0), 1e-12);
+  EXPECT_NEAR(quick.run.dt_s / paper.run.dt_s, std::sqrt(10.0), 1e-12);
+  EXPECT_NEAR(quick.run.settle_steps * quick.run.dt_s, paper.run.settle_steps * paper.run.dt_s, quick.run.dt_s);
+  EXPECT_DOUBLE_EQ(quick.chute_length_m, paper.chute_length_m);
+  EXPECT_DOUBLE_EQ(quick.width_m, 5 * quick.grains.d_m);
+}
+
 TEST(DemScene, ContactTimeAndTimeStepCheck) {
   Scene s = load_scene(scenes / "uniform-chute-2d.toml");
   // smallest pair: r = 0.017 m, m_eff = m/2; t_c = pi / (w0 sqrt(1 - beta^2))
