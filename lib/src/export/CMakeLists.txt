@@ -1,4 +1,5 @@
 # export: granjump scenes written for peer DEM engines (LAMMPS decks, batches of them). Uses dem/ (scenes,
-# grains, the contact law's numbers) and core/; runs nothing.
+# grains, the contact law's numbers), validation/ (the case index) and core/; runs nothing.
 target_sources(granjump PRIVATE
+  lammps_batch.cpp
   lammps_deck.cpp)

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,11 +34,34 @@ double tsuji_input_for_restitution(double e);
 // "exact_e" dashpot): alpha(e_in) = 2 beta. Throws InputError for beta above alpha(0)/2 = 0.6364.
 double tsuji_input_for_damping_ratio(double beta);
 
+// The outlet-gate opening recorded by a granjump standing-jump run: the flux CSV `granjump simulate` writes
+// ([output] flux_csv; validate: RESULTS/cases/<case>/flux.csv), one row per flux sample (every
+// steady.flux_every_steps steps after the reservoir gate opened). Columns used: time_s, outlet_opening_m,
+// phase, strict_test (located by name).
+struct GateSchedule {
+  std::filesystem::path source;
+  std::vector<double> time_s;        // end of each sample [s] (granjump's simulated time, settling included)
+  std::vector<double> opening_m;     // outlet opening during that sample [m]
+  std::vector<bool> strict_test;     // granjump's strict steady-state test passed at that sample
+};
+// Reads a flux CSV. Throws InputError naming the file, line and column for a missing column, a value that is
+// not a finite number, a negative opening or times that do not increase.
+GateSchedule read_gate_schedule(const std::filesystem::path& flux_csv);
+
 struct LammpsDeckOptions {
   std::string data_file = "grains.data";   // written beside in.lammps
   int stiffness_types = 8;                 // E-mode scenes: atom types binning the radius (k_n per pair)
   long thermo_every_steps = 1000;
-  long dump_every_steps = 0;               // periodic_chute: 0 = dumps after settling and at the end
+  long dump_every_steps = 0;               // periodic_chute: 0 = dumps after settling and at the end;
+                                           // standing_jump: > 0 adds dump.*.txt every this many steps
+  // standing_jump only: the outlet gate, exactly one of the two. The feedback controller cannot run in LAMMPS.
+  double gate_opening_m = -1;              // > 0: fixed outlet opening [m] from the reservoir gate's opening on
+  std::optional<GateSchedule> gate_schedule;  // replay of a granjump run's opening, sample by sample
+  double gate_opening_over_H = -1;         // > 0 (and no gate_opening_m): fixed opening = this x reservoir H
+  int snapshots = -1;                      // snapshot dumps; < 0: the scene's [output] snapshots, or the paper's
+                                           // 10 when the scene writes none (no snapshot_dir)
+  double run_time_s = 0;                   // fixed gate: simulated time after the reservoir gate opens
+                                           // (0: the scene's steady.max_time_s); schedule: its end
 };
 
 struct LammpsDeck {
@@ -51,6 +75,11 @@ struct LammpsDeck {
   long total_steps = 0;
   double end_time_s = 0;                   // simulated time at the end of the deck [s]
   long depth_window_steps = 0;             // flow depth averaged over the last this many steps
+  // standing_jump decks
+  std::vector<std::pair<std::string, std::string>> extra_files;  // (name, text) beside in.lammps (gate.txt)
+  long chunks = 0;                         // flux samples after the reservoir gate opened (one `run` each)
+  std::vector<double> snapshot_times_s;    // the snap.<step>.txt dumps' simulated times [s]
+  std::string gate;                        // "fixed 0.1 m" or "schedule FILE": which gate the deck has
 };
 
 // The deck for a scene starting from `grains` (normally dem::initial_grains(scene)). periodic_chute
@@ -70,5 +99,34 @@ struct PeerResult {
   long atoms = 0;
 };
 PeerResult parse_peer_result(const std::string& text, const std::string& source);
+
+// The `granjump measure` command for a deck's snapshot dumps, run inside the deck directory (snap.*.txt,
+// LAMMPS axes mapped as the deck writes them, the scene's slope, d, dt, reservoir and outlet positions).
+std::string measure_command(const dem::Scene& scene, const std::string& granjump = "granjump");
+
+// Batch (granjump export --cases INDEX): one standing-jump deck per case of a validation index in OUT/<case>/
+// (in.lammps, grains.data, gate.txt, measure.sh), OUT/run_all.sh (a plain loop: `mpirun -np ${NP:-2} lmp -in
+// in.lammps` in each case directory, then its measure.sh) and OUT/slurm-array.sh (one array task per case).
+struct BatchExportOptions {
+  std::vector<std::string> cases;          // only these case names (empty: every case); unknown names: InputError
+  std::string fidelity;                    // empty: each scene's own [scene] fidelity
+  LammpsDeckOptions deck;                  // gate_opening_m / gate_opening_over_H: a fixed gate for every case
+  std::filesystem::path schedules;         // or a `granjump validate` results directory: each case replays
+                                           // RESULTS/cases/<case>/flux.csv (or RESULTS/<case>/flux.csv)
+};
+struct BatchCase {
+  std::string name;
+  std::filesystem::path dir;
+  std::size_t grains = 0;
+  long steps = 0;
+  double end_time_s = 0;
+  std::string gate;
+};
+struct BatchExport {
+  std::vector<BatchCase> cases;
+  std::filesystem::path run_all, slurm;
+};
+BatchExport export_lammps_batch(const std::filesystem::path& index, const std::filesystem::path& out,
+                                const BatchExportOptions& options);
 
 }  // namespace granjump::peer
