@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "granjump/core/errors.h"
+#include "granjump/core/interrupt.h"
 #include "granjump/validation/validate.h"
 
 namespace granjump::cli {
@@ -52,6 +53,7 @@ void register_validate(CLI::App& app) {
       o.results_dir = opt->results;
       o.coefficients = opt->coefficients;
       o.log = [](const std::string& line) { fmt::print(stderr, "validate: {}\n", line); };
+      install_stop_signal_handlers();  // SIGINT/SIGTERM: stop at a safe point (exit 128 + signal), resumable
       run = run_validation(o);
     }
     fmt::print("{}", run.report());

@@ -1,6 +1,6 @@
 // granjump: the command-line front end. Parses (CLI11), calls the library, prints (fmt).
 // Exit codes: 0 ok, 1 internal/numerical error, 2 bad input or usage, 3 no physical solution,
-// 4 a requested check failed (validate).
+// 4 a requested check failed (validate), 128 + signal after SIGINT/SIGTERM stopped a run at a safe point.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "granjump/core/errors.h"
+#include "granjump/core/interrupt.h"
 
 int main(int argc, char** argv) {
   using granjump::ExitCode;
@@ -46,6 +47,9 @@ int main(int argc, char** argv) {
   } catch (const granjump::CheckFailedError& e) {
     fmt::print(stderr, "granjump: {}\n", e.what());
     return static_cast<int>(ExitCode::check_failed);
+  } catch (const granjump::Interrupted& e) {
+    fmt::print(stderr, "granjump: {}\n", e.what());
+    return 128 + e.signal_number();
   } catch (const granjump::NumericalError& e) {
     fmt::print(stderr, "granjump: numerical error: {}\n", e.what());
     return static_cast<int>(ExitCode::internal);

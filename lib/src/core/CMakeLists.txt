@@ -5,7 +5,8 @@ target_sources(granjump PRIVATE
   scaling_law.cpp
   jump_balance.cpp
   coefficients.cpp
-  atomic_file.cpp)
+  atomic_file.cpp
+  interrupt.cpp)
 
 # F - 1 near F = 1 in binary128 (flow.cpp) where libquadmath exists (GCC's runtime, x86-64 and others).
 include(CheckCXXSourceCompiles)

@@ -12,6 +12,7 @@
 
 #include "granjump/core/atomic_file.h"
 #include "granjump/core/errors.h"
+#include "granjump/core/interrupt.h"
 #include "granjump/dem/engine.h"
 #include "granjump/dem/snapshot.h"
 
@@ -74,6 +75,15 @@ const char* to_string(JumpVerdict v) {
 }
 
 namespace {
+
+// A safe point of the run (every file written so far is complete): stop here after SIGINT/SIGTERM when the
+// command installed the stop handlers (core/interrupt.h). Snapshots written so far stay, without a manifest.
+void throw_if_stop_signal(double t_s, const std::string& phase, int snapshots) {
+  if (const int sig = stop_signal_received())
+    throw Interrupted(sig, fmt::format("interrupted by {} at t = {:.3f} s ({} phase, {} snapshot(s) written, no "
+                                       "snapshots.toml: the snapshot directory is incomplete)",
+                                       signal_name(sig), t_s, phase, snapshots));
+}
 
 using clock_type = std::chrono::steady_clock;
 
@@ -153,8 +163,11 @@ StandingJumpResult run_standing_jump(const Scene& scene, const RunOptions& opt) 
     particle_steps += n * static_cast<long>(eng.grains().size());
   };
 
-  // Phase 0: fill (settle with both gates closed)
-  advance(s.run.settle_steps);
+  // Phase 0: fill (settle with both gates closed), in chunks so that a stop signal is seen within 1000 steps
+  for (long done = 0; done < s.run.settle_steps; done += 1000) {
+    throw_if_stop_signal(eng.time_s(), "settling", 0);
+    advance(std::min(1000L, s.run.settle_steps - done));
+  }
   R.gate_open_time_s = eng.time_s();
   eng.set_plate_low(1, H);
 
@@ -201,6 +214,7 @@ StandingJumpResult run_standing_jump(const Scene& scene, const RunOptions& opt) 
   };
 
   while (true) {
+    throw_if_stop_signal(eng.time_s(), phase, snaps ? snaps->count() : 0);
     advance(every);
     ++samples;
     const double t = eng.time_s();

@@ -11,6 +11,7 @@
 #include "granjump/core/atomic_file.h"
 #include "granjump/core/errors.h"
 #include "granjump/core/flow.h"
+#include "granjump/core/interrupt.h"
 #include "granjump/core/scaling_law.h"
 #include "granjump/dem/scene.h"
 #include "granjump/dem/standing_jump.h"
@@ -204,8 +205,14 @@ ValidationRun run_validation(const ValidateOptions& o) {
       run.cases.push_back(out);
       continue;
     }
+    // Safe point: every case finished so far has its result.csv (or status.json); the rest are re-run on resume.
+    if (const int sig = stop_signal_received())
+      throw Interrupted(sig, fmt::format("validate: interrupted by {} before case '{}'; finished cases are kept in {}; "
+                                         "run the same command again to resume", signal_name(sig), vc.name,
+                                         (o.results_dir / "cases").string()));
     fs::create_directories(dir, ec);
     fs::remove_all(dir / "snapshots", ec);  // never measure stale snapshots of an interrupted run
+    for (const char* stale : {"status.json", "simulate.json", "measure.json", "flux.csv"}) fs::remove(dir / stale, ec);
     dem::Scene scene = dem::load_scene(vc.scene, o.fidelity);
     scene.run.threads = o.threads;
     scene.output.snapshot_dir = dir / "snapshots";
@@ -214,7 +221,15 @@ ValidationRun run_validation(const ValidateOptions& o) {
     say(o, fmt::format("{}: simulating ({} fidelity, {} thread(s))", vc.name, o.fidelity, o.threads));
     dem::RunOptions ro;
     ro.threads = o.threads;
-    const dem::StandingJumpResult sim = dem::run_standing_jump(scene, ro);
+    dem::StandingJumpResult sim;
+    try {
+      sim = dem::run_standing_jump(scene, ro);
+    } catch (const Interrupted& e) {
+      // The case directory has no result.csv: incomplete by definition, re-run from the start on resume.
+      throw Interrupted(e.signal_number(), fmt::format("validate: case '{}' {}; finished cases are kept in {}; run "
+                                                       "the same command again to resume", vc.name, e.what(),
+                                                       (o.results_dir / "cases").string()));
+    }
     write_file_atomically(dir / "simulate.json", sim.to_json());
     auto record_failure = [&](const std::string& why) {
       out.status = why;
