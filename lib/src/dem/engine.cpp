@@ -45,6 +45,10 @@ inline W2 cross_nf(V<2> n, V<2> f) { return {n.z * f.x - n.x * f.z}; }
 inline V<3> cross_nf(V<3> n, V<3> f) { return cross(n, f); }
 
 constexpr int max_threads = 256;
+// Energy blow-up guard: the kinetic energy may exceed the energy the grains can have got (released potential
+// energy + kinetic energy at start or insertion, energy conservation with dissipative contacts) only by this
+// factor, which covers the initial elastic energy and the work of moving plates.
+constexpr double energy_blowup_factor = 10.0;
 
 }  // namespace
 
@@ -102,6 +106,18 @@ class Engine::Impl {
   std::vector<ContactRecord> records[max_threads];
   long error_step = -1;
   std::string error;
+  // Energy blow-up guard (check_state): energy_cap = KE + rotational + potential energy [J] of the grains at
+  // construction, plus that of every grain inserted, minus that of every grain removed. Without energy input
+  // (contacts only dissipate) KE + rotational energy <= energy_cap - PE(t) + the initial elastic energy.
+  bool energy_ready = false;  // energy_cap is set at the first step (after the first neighbour list)
+  double energy_cap = 0;
+  double energy_avail_last = 0;  // (energy_cap - PE)_+ + M g d at the last check [J], for the per-step bound
+  double mass_total = 0, mass_min = 0;
+  // per-step guard data of the drift loop, per thread: largest v^2 (NaN sticks) and its grain; z outside
+  // [-d, z_lost] or not a number
+  double part_v2[max_threads] = {};
+  std::size_t part_v2_at[max_threads] = {};
+  bool part_bad[max_threads] = {};
 
   void derive() {
     const std::size_t n = g.size();
@@ -134,7 +150,73 @@ class Engine::Impl {
   double part_max[max_threads] = {};
   template <int D, bool PX, bool FR, bool BUD> void run(long n);
   void check_state(long step_index);
+  double grain_energy(std::size_t i) const;  // 1/2 m v^2 + 1/2 I w^2 + potential_energy(i) of grain i [J]
+  double potential_energy(std::size_t i) const {  // -m g.r in the chute frame, x unwrapped [J]
+    return -mass[i] * (gx * (g.x[i] + imgx[i] * cfg.length_x_m) + gz * g.z[i]);
+  }
+  double energy_floor() const { return mass_total * std::abs(cfg.gravity_m_s2) * cfg.grains.d_m; }  // M g d [J]
+  void init_energy();
+  double elastic_energy() const;  // normal + tangential springs of grain-grain and base contacts [J]
+  [[noreturn]] void throw_energy(long step_index, double ke_j, double bound_j, std::size_t fastest, const char* what);
 };
+
+double Engine::Impl::grain_energy(std::size_t i) const {
+  const double m = mass[i];
+  const double ke = 0.5 * m * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
+  const double kr = 0.5 / inv_I[i] * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
+  return ke + kr + potential_energy(i);
+}
+
+double Engine::Impl::elastic_energy() const {
+  // elastic energy of the normal and tangential springs at the current positions (the last neighbour list)
+  double e = 0;
+  const std::size_t n = g.size();
+  const bool fixed_k = cfg.grains.kn_n_m > 0;
+  for (std::size_t i = 0; i + 1 < row_start.size(); ++i)
+    for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+      const std::size_t j = static_cast<std::size_t>(nbr[k]);
+      double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
+      if (cfg.periodic_x) dx -= cfg.length_x_m * std::round(dx / cfg.length_x_m);
+      if (cfg.dim == Dimension::three_d) dy -= cfg.width_y_m * std::round(dy / cfg.width_y_m);
+      const double dz = g.z[i] - g.z[j];
+      const double dist = std::sqrt(dx * dx + dy * dy + dz * dz), rs = g.r[i] + g.r[j];
+      if (dist >= rs) continue;
+      const double kn = fixed_k ? cfg.grains.kn_n_m : 2.0 * cfg.grains.E_pa * g.r[i] * g.r[j] / rs;
+      e += 0.5 * kn * (rs - dist) * (rs - dist);
+      if (!hx.empty()) {
+        const double h2 = hx[k] * hx[k] + (hy.empty() ? 0 : hy[k] * hy[k]) + hz[k] * hz[k];
+        e += 0.5 * cfg.grains.kt_over_kn * kn * h2;
+      }
+    }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cfg.base && g.z[i] < g.r[i]) {
+      const double kw = fixed_k ? cfg.grains.kn_n_m : cfg.grains.E_pa * g.r[i];
+      const double dl = g.r[i] - g.z[i];
+      e += 0.5 * kw * dl * dl + 0.5 * cfg.grains.kt_over_kn * kw * (bhx[i] * bhx[i] + bhy[i] * bhy[i] + bhz[i] * bhz[i]);
+    }
+  }
+  return e;
+}
+
+void Engine::Impl::init_energy() {
+  energy_cap = 0, mass_total = 0, mass_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < g.size(); ++i)
+    energy_cap += grain_energy(i), mass_total += mass[i], mass_min = std::min(mass_min, mass[i]);
+  double pe = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) pe += potential_energy(i);
+  energy_cap += elastic_energy();  // grains may start overlapping
+  energy_avail_last = std::max(energy_cap - pe, 0.0) + energy_floor();
+  energy_ready = true;
+}
+
+void Engine::Impl::throw_energy(long step_index, double ke_j, double bound_j, std::size_t fastest, const char* what) {
+  const double v = std::sqrt(g.vx[fastest] * g.vx[fastest] + g.vy[fastest] * g.vy[fastest] +
+                             g.vz[fastest] * g.vz[fastest]);
+  throw NumericalError(fmt::format("step {} (t = {:.6g} s): energy blow-up: {} {:.4g} J > {} x (released potential + "
+                                   "initial and inserted kinetic energy + M g d) = {:.4g} J; fastest grain id {} at "
+                                   "{:.4g} m/s (time step too large or contacts too stiff for it)",
+                                   step_index, time, what, ke_j, energy_blowup_factor, bound_j, g.id[fastest], v));
+}
 
 // ---- neighbour list -----------------------------------------------------------------------------------
 template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
@@ -523,7 +605,13 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces(bool kick
 void Engine::Impl::check_state(long step_index) {
   const std::size_t n = g.size();
   const double dmean = cfg.grains.d_m;
+  double ke = 0, pe = 0, v2max = -1;
+  std::size_t fastest = 0;
   for (std::size_t i = 0; i < n; ++i) {
+    const double v2 = g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
+    ke += 0.5 * mass[i] * v2 + 0.5 / inv_I[i] * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
+    pe += potential_energy(i);
+    if (v2 > v2max) v2max = v2, fastest = i;
     const double s = g.x[i] + g.y[i] + g.z[i] + g.vx[i] + g.vy[i] + g.vz[i] + g.wy[i];
     if (!std::isfinite(s))
       throw NumericalError(fmt::format("step {} (t = {:.6g} s): grain id {} has a non-finite position or velocity",
@@ -532,14 +620,20 @@ void Engine::Impl::check_state(long step_index) {
       throw NumericalError(fmt::format("step {} (t = {:.6g} s): grain id {} lost at z = {:.4g} m (outside [{:.3g}, "
                                        "{:.3g}] m)", step_index, time, g.id[i], g.z[i], -dmean, cfg.z_lost_m));
   }
+  // energy blow-up (all finite here): KE + rotational > factor x (energy_cap - PE + M g d)
+  energy_avail_last = std::max(energy_cap - pe, 0.0) + energy_floor();
+  if (n > 0 && ke > energy_blowup_factor * energy_avail_last)
+    throw_energy(step_index, ke, energy_blowup_factor * energy_avail_last, fastest, "kinetic energy");
 }
 
 template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps) {
   const std::size_t n = g.size();
   const double dt = cfg.dt_s, h = 0.5 * cfg.dt_s;
   const double half_skin2 = 0.25 * cfg.skin_m * cfg.skin_m;
+  const double z_lo = -cfg.grains.d_m, z_hi = cfg.z_lost_m;  // lost-grain bounds [m] (as check_state)
   if (need_rebuild) rebuild<D, PX, FR>();
   if (need_forces) forces<D, PX, FR, BUD>();
+  if (!energy_ready) init_energy();
   for (long s = 0; s < nsteps; ++s) {
     // first half kick and drift (velocity Verlet, as LAMMPS fix nve/sphere), in parallel blocks; then the
     // rebuild test: a grain moved more than skin/2 relative to the mean displacement (pair distances are
@@ -557,6 +651,9 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
       double* VY = g.vy.data();
       double* VZ = g.vz.data();
       double sdx = 0, sdy = 0, sdz = 0;
+      double v2max = 0;  // guards folded into the loop: largest v^2 (a NaN sticks), z inside [-d, z_lost]
+      std::size_t v2at = lo;
+      bool bad = false;
       for (std::size_t i = lo; i < hi; ++i) {
         VX[i] += h * fx[i] * inv_m[i];
         VZ[i] += h * fz[i] * inv_m[i];
@@ -573,6 +670,10 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           dispy[i] += dt * VY[i];
           sdy += dispy[i];
         }
+        double v2 = VX[i] * VX[i] + VZ[i] * VZ[i];
+        if constexpr (D == 3) v2 += VY[i] * VY[i];
+        if (v2 > v2max || v2 != v2) v2max = v2, v2at = i;  // once NaN, v2max stays NaN
+        bad |= !(Z[i] >= z_lo && Z[i] <= z_hi);
         if constexpr (PX) {
           if (X[i] >= cfg.length_x_m) X[i] -= cfg.length_x_m, imgx[i] += 1;
           else if (X[i] < 0) X[i] += cfg.length_x_m, imgx[i] -= 1;
@@ -583,6 +684,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
         }
       }
       part_sum[t][0] = sdx, part_sum[t][1] = sdy, part_sum[t][2] = sdz;
+      part_v2[t] = v2max, part_v2_at[t] = v2at, part_bad[t] = bad;
 #pragma omp barrier
       double ax = 0, ay = 0, az = 0;
       for (int u = 0; u < threads; ++u) ax += part_sum[u][0], ay += part_sum[u][1], az += part_sum[u][2];
@@ -602,6 +704,19 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
       if (!(part_max[u] <= worst)) worst = part_max[u];
     time += dt;
     ++stats.steps;
+    {  // per-step guards: a non-finite velocity or position, a lost grain, one grain's KE beyond the energy bound
+      double v2 = 0;
+      std::size_t at = 0;
+      bool bad = false;
+      for (int u = 0; u < threads; ++u) {
+        bad |= part_bad[u] || part_v2[u] != part_v2[u];
+        if (part_v2[u] > v2) v2 = part_v2[u], at = part_v2_at[u];
+      }
+      if (bad) check_state(stats.steps);  // throws, naming the grain
+      if (0.5 * mass_min * v2 > energy_blowup_factor * energy_avail_last)
+        throw_energy(stats.steps, 0.5 * mass[at] * v2, energy_blowup_factor * energy_avail_last, at,
+                     "one grain's kinetic energy");
+    }
     if (n > 0 && !(worst <= half_skin2)) {
       if (!std::isfinite(worst)) check_state(stats.steps);
       rebuild<D, PX, FR>();
@@ -714,6 +829,11 @@ void Engine::remove_grains(std::vector<std::size_t> indices) {
     old_of[i] = old_of.back();
     old_of.pop_back();
   };
+  if (I.energy_ready)  // energy guard: the removed grains take their energy with them
+    for (std::size_t i : indices) {
+      const double e = I.grain_energy(i), pe = I.potential_energy(i);
+      I.energy_cap -= e, I.energy_avail_last = std::max(I.energy_avail_last - (e - pe), 0.0), I.mass_total -= I.mass[i];
+    }
   for (std::size_t k = indices.size(); k-- > 0;) per_grain(indices[k]);  // highest first keeps indices valid
   I.old_of = std::move(old_of);
   for (int t = 0; t < I.threads; ++t)
@@ -739,6 +859,11 @@ void Engine::add_grain(std::int64_t id, double r, double x, double y, double z, 
     for (auto& v : *pv) v.push_back(0.0);
   for (int t = 0; t < I.threads; ++t)
     for (auto& b : I.buf[t]) b.resize(I.g.size());
+  if (I.energy_ready) {  // energy guard: an inserted grain brings its energy (its kinetic part is available)
+    const std::size_t i = I.g.size() - 1;
+    const double e = I.grain_energy(i), pe = I.potential_energy(i);
+    I.energy_cap += e, I.energy_avail_last += e - pe, I.mass_total += m, I.mass_min = std::min(I.mass_min, m);
+  }
   I.need_rebuild = true;
   I.need_forces = true;
 }
@@ -768,33 +893,7 @@ Budget Engine::budget() const {
     b.momentum_x += m * g.vx[i];
     b.momentum_z += m * g.vz[i];
   }
-  // elastic energy of the normal and tangential springs at the current positions
-  const bool fixed_k = I.cfg.grains.kn_n_m > 0;
-  for (std::size_t i = 0; i + 1 < I.row_start.size(); ++i)
-    for (std::size_t k = I.row_start[i]; k < I.row_start[i + 1]; ++k) {
-      const std::size_t j = static_cast<std::size_t>(I.nbr[k]);
-      double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
-      if (I.cfg.periodic_x) dx -= I.cfg.length_x_m * std::round(dx / I.cfg.length_x_m);
-      if (I.cfg.dim == Dimension::three_d) dy -= I.cfg.width_y_m * std::round(dy / I.cfg.width_y_m);
-      const double dz = g.z[i] - g.z[j];
-      const double dist = std::sqrt(dx * dx + dy * dy + dz * dz), rs = g.r[i] + g.r[j];
-      if (dist >= rs) continue;
-      const double kn = fixed_k ? I.cfg.grains.kn_n_m : 2.0 * I.cfg.grains.E_pa * g.r[i] * g.r[j] / rs;
-      b.elastic_j += 0.5 * kn * (rs - dist) * (rs - dist);
-      if (!I.hx.empty()) {
-        const double h2 = I.hx[k] * I.hx[k] + (I.hy.empty() ? 0 : I.hy[k] * I.hy[k]) + I.hz[k] * I.hz[k];
-        b.elastic_j += 0.5 * I.cfg.grains.kt_over_kn * kn * h2;
-      }
-    }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (I.cfg.base && g.z[i] < g.r[i]) {
-      const double kw = fixed_k ? I.cfg.grains.kn_n_m : I.cfg.grains.E_pa * g.r[i];
-      const double dl = g.r[i] - g.z[i];
-      b.elastic_j += 0.5 * kw * dl * dl +
-                     0.5 * I.cfg.grains.kt_over_kn * kw *
-                         (I.bhx[i] * I.bhx[i] + I.bhy[i] * I.bhy[i] + I.bhz[i] * I.bhz[i]);
-    }
-  }
+  b.elastic_j = I.elastic_energy();
   return b;
 }
 
