@@ -154,6 +154,30 @@ double Distribution::quantile(double u) const noexcept {
   return a;
 }
 
+void Distribution::quantiles(const double* u, double* x, std::size_t n) const noexcept {
+  auto unit = [](double v) { return std::clamp(v, u_floor, 1.0 - u_floor); };
+  switch (kind) {
+    case DistributionKind::fixed:
+      for (std::size_t i = 0; i < n; ++i) x[i] = a;
+      return;
+    case DistributionKind::uniform:
+      for (std::size_t i = 0; i < n; ++i) x[i] = lo + unit(u[i]) * (hi - lo);
+      return;
+    case DistributionKind::normal:
+      for (std::size_t i = 0; i < n; ++i)
+        x[i] = std::clamp(a + b * gsl_cdf_ugaussian_Pinv(cdf_lo + unit(u[i]) * (cdf_hi - cdf_lo)), lo, hi);
+      return;
+    case DistributionKind::lognormal:
+      for (std::size_t i = 0; i < n; ++i)
+        x[i] = std::clamp(std::exp(a + b * gsl_cdf_ugaussian_Pinv(cdf_lo + unit(u[i]) * (cdf_hi - cdf_lo))), lo, hi);
+      return;
+    case DistributionKind::triangular:
+    case DistributionKind::pert:
+      for (std::size_t i = 0; i < n; ++i) x[i] = quantile(u[i]);
+      return;
+  }
+}
+
 double Distribution::mean() const {
   switch (kind) {
     case DistributionKind::fixed: return a;

@@ -165,8 +165,12 @@ UnitSampler::UnitSampler(std::size_t dims, const SamplingOptions& options) : dim
     for (std::size_t g = 0; g + 1 < offsets_.size(); ++g) max_group = std::max(max_group, group_size(g));
     gsl_qrng* q = gsl_qrng_alloc(type, static_cast<unsigned>(dims));
     if (!q) throw NumericalError("gsl_qrng_alloc failed");
-    qmc_base_.resize(max_group * dims);
-    for (std::size_t i = 0; i < max_group; ++i) gsl_qrng_get(q, &qmc_base_[i * dims]);
+    qmc_base_.assign(max_group * dims, 0.0);
+    // GSL's Sobol sequence starts at its second point (1/2, ..., 1/2), skipping the origin; with the
+    // origin put back first, the first 2^m points are the sequence's (t, m, s)-net (the scramble then
+    // moves the origin like any other point).
+    const std::size_t first = options.sequence == QmcSequence::sobol ? 1 : 0;
+    for (std::size_t i = first; i < max_group; ++i) gsl_qrng_get(q, &qmc_base_[i * dims]);
     gsl_qrng_free(q);
   }
 }
@@ -423,7 +427,7 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
         for (std::size_t j = 0; j < d; ++j) {
           double* xj = keep_inputs ? t.inputs[j].data() + off + s : x.data() + j * block;
           const double* uj = u.data() + j * n + s;
-          for (std::size_t i = 0; i < nb; ++i) xj[i] = marginals[j].quantile(uj[i]);
+          marginals[j].quantiles(uj, xj, nb);
           in_ptr[j] = xj;
         }
         for (std::size_t k = 0; k < k_out; ++k) out_ptr[k] = t.outputs[k].data() + off + s;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "granjump/core/errors.h"
 
@@ -91,5 +92,23 @@ TEST(Distribution, InvalidParametersAreInputErrors) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("spec.toml: key 'u'"), std::string::npos);
+  }
+}
+
+TEST(Distribution, ColumnQuantilesEqualTheScalarOnesBitForBit) {
+  const Distribution cases[] = {Distribution::constant(2.5),
+                                Distribution::uniform(-1, 3),
+                                Distribution::normal(14, 2),
+                                Distribution::normal(14, 2).truncate(4, 1.0 / 0.0),
+                                Distribution::lognormal_median(1.2, 0.2),
+                                Distribution::lognormal_median(1.2, 0.2).truncate(0.5, 3),
+                                Distribution::triangular(0.35, 0.45, 0.55),
+                                Distribution::pert(0, 2, 10)};
+  std::vector<double> u{0.0, 1e-300, 1e-17, 1e-9, 0.001, 0.25, 0.5, 0.75, 0.999, 1 - 1e-12, 1.0};
+  for (int i = 1; i < 200; ++i) u.push_back(i / 200.0 + 1e-4);
+  for (const auto& d : cases) {
+    std::vector<double> x(u.size());
+    d.quantiles(u.data(), x.data(), u.size());
+    for (std::size_t i = 0; i < u.size(); ++i) EXPECT_EQ(x[i], d.quantile(u[i])) << d.describe() << " u = " << u[i];
   }
 }

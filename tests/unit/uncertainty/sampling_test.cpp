@@ -105,6 +105,63 @@ TEST(Sampling, QmcPointsAreInsideTheUnitCubeAndEquidistributed) {
   }
 }
 
+TEST(Sampling, ScrambledSobolReplicatesAreStillNets) {
+  // 4 replicates of 2^10 points in 5 dimensions. A linear matrix scramble + digital shift maps every
+  // elementary interval onto another, so each replicate keeps the nets of GSL's Sobol points: every
+  // 1-D projection has exactly one point in each of the 1024 intervals of width 2^-10, and the first
+  // two coordinates (a (0, m, 2)-net) have one point in each 2^-5 x 2^-5 box. The replicates differ.
+  constexpr std::size_t m = 1024, d = 5;
+  SamplingOptions o = options(SamplingMethod::qmc, 4 * m);
+  o.replicates = 4;
+  const UnitSampler s(d, o);
+  std::vector<std::vector<double>> first_column;
+  for (std::size_t g = 0; g < 4; ++g) {
+    ASSERT_EQ(s.group_size(g), m);
+    std::vector<double> u(d * m);
+    s.fill(g, u.data());
+    for (std::size_t j = 0; j < d; ++j) {
+      std::vector<int> hits(m, 0);
+      double mean = 0;
+      for (std::size_t i = 0; i < m; ++i) {
+        ASSERT_GT(u[j * m + i], 0.0);
+        ASSERT_LT(u[j * m + i], 1.0);
+        ++hits[static_cast<std::size_t>(u[j * m + i] * m)];
+        mean += u[j * m + i] / m;
+      }
+      EXPECT_TRUE(std::all_of(hits.begin(), hits.end(), [](int h) { return h == 1; })) << "replicate " << g << " column " << j;
+      // One point per interval of width 1/m: the mean of a linear function is within 1/(2m) of exact.
+      EXPECT_NEAR(mean, 0.5, 0.5 / m) << "replicate " << g << " column " << j;
+    }
+    std::vector<int> boxes(m, 0);
+    for (std::size_t i = 0; i < m; ++i)
+      ++boxes[static_cast<std::size_t>(u[i] * 32) * 32 + static_cast<std::size_t>(u[m + i] * 32)];
+    EXPECT_TRUE(std::all_of(boxes.begin(), boxes.end(), [](int h) { return h == 1; })) << "replicate " << g;
+    first_column.emplace_back(u.begin(), u.begin() + m);
+  }
+  for (std::size_t g = 1; g < 4; ++g) EXPECT_NE(first_column[g], first_column[0]) << "replicate " << g;
+}
+
+TEST(Sampling, ScrambledSobolMeanOfALinearFunctionIsUnbiased) {
+  // Over 64 independent scramblings of 1000 points (not a power of two: no exact net), the mean of
+  // f = x0 + 2 x1 + 3 x2 with x ~ U(0,1) is 3 to within its sampling error across replicates.
+  SamplingOptions o = options(SamplingMethod::qmc, 64 * 1000);
+  o.replicates = 64;
+  const UnitSampler s(3, o);
+  std::vector<double> means;
+  for (std::size_t g = 0; g < 64; ++g) {
+    std::vector<double> u(3 * 1000);
+    s.fill(g, u.data());
+    double f = 0;
+    for (std::size_t i = 0; i < 1000; ++i) f += (u[i] + 2 * u[1000 + i] + 3 * u[2000 + i]) / 1000;
+    means.push_back(f);
+  }
+  const auto [mean, sd] = mean_and_sd(means.data(), means.size());
+  EXPECT_GT(sd, 0.0);
+  EXPECT_NEAR(mean, 3.0, 4 * sd / std::sqrt(64.0) + 1e-12);
+  // Far better than plain Monte Carlo, whose replicate sd would be sqrt(14/12/1000) = 0.034.
+  EXPECT_LT(sd, 0.01);
+}
+
 TEST(Sampling, ResultIsBitIdenticalWhateverTheThreadCount) {
   const std::vector<Distribution> m{Distribution::normal(1, 0.2), Distribution::uniform(0, 2),
                                     Distribution::triangular(0, 1, 3)};

@@ -4,6 +4,7 @@
 // Inverse CDFs are GSL's (gsl_cdf_*_Pinv); the triangular one, which GSL lacks, is closed-form.
 #pragma once
 
+#include <cstddef>
 #include <limits>
 #include <string>
 
@@ -39,6 +40,8 @@ struct Distribution {
 
   // Inverse CDF at u in (0, 1) (u is clamped into [1e-16, 1 - 1e-16]).
   double quantile(double u) const noexcept;
+  // x[i] = quantile(u[i]) for i < n, bit for bit, with the law's dispatch hoisted out of the loop.
+  void quantiles(const double* u, double* x, std::size_t n) const noexcept;
   // Mean and variance of the (truncated) law, analytic where closed-form; used by reports and tests.
   double mean() const;
   double variance() const;
