@@ -1,6 +1,11 @@
 // peers_compare --tsuji-input E: print the LAMMPS `damping tsuji` input for granjump's dashpot at restitution E.
 // peers_compare --collision LAMMPS_OUTPUT E TOLERANCE: compare binary_collision.lmp's rebound ratios with the
 // restitution of granjump's clamped law, dem::clamped_restitution(dem::damping_ratio(e = E, classic)).
+// peers_compare --standing-jump SCENE DECK_DIR FLUX_CSV: check a standing-jump deck that LAMMPS ran (exported from
+// SCENE with --gate-schedule FLUX_CSV --snapshots 3): same simulated time, grain count balance (start + inserted
+// - removed), grains flowed out of the reservoir and were refilled and removed at the outlet (totals within 35 %
+// + 5 grains of granjump's own run, FLUX_CSV), the snapshot dumps read by the measurement's LAMMPS reader at
+// the deck's times, every grain inside the chute.
 // peers_compare SCENE LAMMPS_OUTPUT TOLERANCE: run SCENE in granjump's engine for the deck's steps and compare
 // the mean velocity along the slope and the flow depth with the GRANJUMP_PEER line of LAMMPS's output.
 // Flow depth h = 2 x mean grain-centre height above the base (the depth of a uniform layer with the same
@@ -12,8 +17,11 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "granjump/core/errors.h"
 #include "granjump/dem/engine.h"
@@ -21,6 +29,7 @@
 #include "granjump/dem/scene.h"
 #include "granjump/dem/simulate.h"
 #include "granjump/export/lammps_deck.h"
+#include "granjump/measure/snapshots.h"
 
 using namespace granjump;
 
@@ -46,6 +55,97 @@ int collision(const char* file, double e, double tol) {
   return ok ? 0 : 1;
 }
 
+std::string read_text(const std::string& file) {
+  std::ifstream f(file);
+  if (!f) throw InputError(fmt::format("{}: cannot read", file));
+  std::stringstream text;
+  text << f.rdbuf();
+  return text.str();
+}
+
+// sum of a named integer column of a CSV with a header line
+long column_sum(const std::string& file, const std::string& name) {
+  std::istringstream is(read_text(file));
+  std::string line;
+  std::getline(is, line);
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+  const auto it = std::find(head.begin(), head.end(), name);
+  if (it == head.end()) throw InputError(fmt::format("{}: no column '{}'", file, name));
+  const auto col = static_cast<std::size_t>(it - head.begin());
+  long sum = 0;
+  while (std::getline(is, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    for (std::size_t k = 0; k <= col && std::getline(ls, c, ','); ++k) {}
+    sum += std::stol(c);
+  }
+  return sum;
+}
+
+int standing_jump(const std::string& scene_file, const std::string& deck_dir, const std::string& flux_csv) {
+  const dem::Scene s = dem::load_scene(scene_file);
+  peer::LammpsDeckOptions o;  // as lammps_standing_jump.sh exported it
+  o.gate_schedule = peer::read_gate_schedule(flux_csv);
+  o.snapshots = 3;
+  const dem::GrainState g0 = dem::initial_grains(s);
+  const peer::LammpsDeck deck = peer::make_lammps_deck(s, g0, o);
+  const std::string log = read_text(deck_dir + "/lammps.log");
+  const peer::PeerResult r = peer::parse_peer_result(log, deck_dir + "/lammps.log");
+  std::map<std::string, long> kv;
+  {
+    std::string last;
+    std::istringstream is(log);
+    for (std::string line; std::getline(is, line);)
+      if (line.rfind("GRANJUMP_PEER ", 0) == 0) last = line;
+    static const std::regex re(R"(([a-z_]+)=(-?[0-9]+)(\s|$))");
+    for (auto it = std::sregex_iterator(last.begin(), last.end(), re); it != std::sregex_iterator(); ++it)
+      kv[(*it)[1]] = std::stol((*it)[2]);
+    for (const char* k : {"removed", "inserted", "reservoir_atoms"})
+      if (!kv.count(k)) throw InputError(fmt::format("{}/lammps.log: the GRANJUMP_PEER line has no '{}'", deck_dir, k));
+  }
+  const long n0 = static_cast<long>(g0.size()), ins = kv["inserted"], rem = kv["removed"], res = kv["reservoir_atoms"];
+  const long gj_q1 = column_sum(flux_csv, "q1_grains"), gj_q2 = column_sum(flux_csv, "q2_grains");
+  bool ok = true;
+  auto check = [&](bool pass, const std::string& what) {
+    fmt::print("{} {}\n", pass ? "ok:  " : "FAIL:", what);
+    ok = ok && pass;
+  };
+  fmt::print("scene {}: {} grains at the start, {} flux samples, gate {}\n", scene_file, n0, deck.chunks, deck.gate);
+  check(std::abs(r.time_s - deck.end_time_s) < 1e-9, fmt::format("LAMMPS ended at t = {:.6f} s, the deck's end {:.6f} s",
+                                                                  r.time_s, deck.end_time_s));
+  check(r.atoms == n0 + ins - rem, fmt::format("grain balance: {} at the end = {} + {} inserted - {} removed", r.atoms, n0,
+                                               ins, rem));
+  check(ins > 0, fmt::format("grains left the reservoir and were replaced: {} inserted (granjump: {} left)", ins, gj_q1));
+  check(rem > 0, fmt::format("grains removed beyond the outlet: {} (granjump: {})", rem, gj_q2));
+  check(res >= (8 * n0) / 10, fmt::format("reservoir kept full: {} grains in it at the end, {} at the start", res, n0));
+  auto close = [](long a, long b) { return std::abs(a - b) <= 0.35 * static_cast<double>(b) + 5; };
+  check(close(ins, gj_q1), fmt::format("refill total {} within 35 % + 5 of granjump's {}", ins, gj_q1));
+  check(close(rem, gj_q2), fmt::format("outlet total {} within 35 % + 5 of granjump's {}", rem, gj_q2));
+  measure::LammpsReadOptions ro;
+  ro.dim = s.dim;
+  ro.timestep_s = s.run.dt_s;
+  const measure::SnapshotSet set = measure::read_lammps_dumps(deck_dir + "/snap.*.txt", ro);
+  check(set.snapshots.size() == deck.snapshot_times_s.size(),
+        fmt::format("{} snapshot dumps read by the measurement's reader ({} expected)", set.snapshots.size(),
+                    deck.snapshot_times_s.size()));
+  const double x_gate = s.reservoir.width_m, x_max = s.chute_length_m + 20 * s.grains.d_m;
+  for (std::size_t k = 0; k < set.snapshots.size() && k < deck.snapshot_times_s.size(); ++k) {
+    const auto& sn = set.snapshots[k];
+    std::size_t downstream = 0, outside = 0;
+    for (const auto& gr : sn.grains) {
+      if (gr.x > x_gate) ++downstream;
+      if (gr.x < -gr.r || gr.x > x_max || gr.z < 0.5 * gr.r) ++outside;
+    }
+    check(std::abs(sn.time_s - deck.snapshot_times_s[k]) < 1e-9 && downstream > 0 && outside == 0,
+          fmt::format("snapshot t = {:.4f} s (deck {:.4f} s): {} grains, {} downstream of the gate, {} outside the chute",
+                      sn.time_s, deck.snapshot_times_s[k], sn.grains.size(), downstream, outside));
+  }
+  fmt::print("{}\n", ok ? "PASS" : "FAIL");
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,6 +155,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (argc == 5 && std::string(argv[1]) == "--collision") return collision(argv[2], std::stod(argv[3]), std::stod(argv[4]));
+    if (argc == 5 && std::string(argv[1]) == "--standing-jump") return standing_jump(argv[2], argv[3], argv[4]);
   } catch (const std::exception& e) {
     fmt::print(stderr, "peers_compare: {}\n", e.what());
     return 1;
