@@ -247,7 +247,7 @@ void sort_unit_values(const double* u, std::size_t n, std::vector<double>& out, 
   fill.assign(start.begin(), start.end() - 1);
   for (std::size_t i = 0; i < n; ++i) out[fill[bucket(u[i])]++] = u[i];
   for (std::size_t k = 0; k < n; ++k)
-    std::sort(out.begin() + start[k], out.begin() + start[k + 1]);
+    if (start[k + 1] - start[k] > 1) std::sort(out.begin() + start[k], out.begin() + start[k + 1]);
 }
 
 // The order of keys[0, n) as std::sort of (key, index) pairs gives it (ascending key, ties by ascending

@@ -62,8 +62,9 @@ SegmentedOrderStatistics segmented_order_statistics(const double* x, const std::
   }
   std::size_t longest = 0;
   for (std::size_t g = 0; g < segs; ++g) longest = std::max(longest, offsets[g + 1] - offsets[g]);
-  // About 4 values per bucket in a segment, at most 2^14 buckets (the histograms stay in cache).
-  const std::size_t buckets = std::clamp<std::size_t>(longest / 4, 64, std::size_t{1} << 14);
+  // About 16 values per bucket in a segment, at most 2^12 buckets: the histograms stay small (in cache,
+  // no fresh pages) and a wanted bucket of the pooled column still holds only ~10^-3 of the values.
+  const std::size_t buckets = std::clamp<std::size_t>(longest / 16, 64, std::size_t{1} << 12);
   const double scale = max > min ? static_cast<double>(buckets) / (max - min) : 0.0;
   // Monotone non-decreasing in v: (v - min) and the product round monotonically, floor is monotone.
   auto bucket = [&](double v) {
