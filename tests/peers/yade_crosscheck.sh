@@ -4,7 +4,7 @@
 # `granjump validate` uses them), printed as a markdown table with the relative differences (YADE vs
 # granjump) and each engine's wall and CPU time. Not part of ctest: it takes minutes per case.
 #
-#   tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] CASE...
+#   tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control] CASE...
 #
 # CASE: a case name of data/validation/index.toml (its scene is data/validation/scenes/CASE.toml).
 # --out DIR (default yade-crosscheck/ in the current directory) receives per case:
@@ -15,8 +15,9 @@
 # of the source tree. --fidelity defaults to paper (the scene files are written at paper fidelity; YADE runs
 # the scene file's values, so only paper compares like with like).
 # How YADE runs the scene and what differs from granjump: tests/peers/yade_standing_jump.py (header).
-# The outlet gate in YADE replays granjump's recorded opening (flux.csv), the snapshots start when
-# granjump's did (its first strict steady sample) and are 0.3 s apart, as granjump's.
+# The outlet gate in YADE replays granjump's recorded opening (flux.csv; --outlet control: granjump's
+# controller acting on YADE's own jump instead), the snapshots start when granjump's did (its first strict
+# steady sample) and are 0.3 s apart, as granjump's.
 # Needs: yade (Debian), /usr/bin/time, /usr/bin/python3.
 set -euo pipefail
 
@@ -25,19 +26,21 @@ root=$(cd "$here/../.." && pwd)
 out=yade-crosscheck
 gj=${GRANJUMP:-$root/build/app/granjump}
 fidelity=paper
+outlet=replay
 cases=()
 while (($#)); do
   case $1 in
     --out) out=${2:?--out needs a directory}; shift 2 ;;
     --granjump) gj=${2:?--granjump needs a path}; shift 2 ;;
     --fidelity) fidelity=${2:?--fidelity needs a level}; shift 2 ;;
+    --outlet) outlet=${2:?--outlet needs replay or control}; shift 2 ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
-    -*) echo "yade_crosscheck.sh: unknown option '$1' (valid: --out, --granjump, --fidelity)" >&2; exit 2 ;;
+    -*) echo "yade_crosscheck.sh: unknown option '$1' (valid: --out, --granjump, --fidelity, --outlet)" >&2; exit 2 ;;
     *) cases+=("$1"); shift ;;
   esac
 done
 if ((${#cases[@]} == 0)); then
-  echo "usage: tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] CASE..." >&2
+  echo "usage: tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control] CASE..." >&2
   exit 2
 fi
 [[ -x $gj ]] || { echo "yade_crosscheck.sh: granjump binary '$gj' not found (build it or give --granjump)" >&2; exit 2; }
@@ -58,10 +61,10 @@ for c in "${cases[@]}"; do
   /usr/bin/time -f "%e %U %S" -o "$d/granjump/time.txt" \
     "$gj" simulate --scene "$scene" --fidelity "$fidelity" --threads 1 --snapshots "$d/granjump/snapshots" \
     --flux-csv "$d/granjump/flux.csv" --no-progress --format json >"$d/granjump/simulate.json"
-  echo "== $c: YADE (same initial grains, outlet schedule replayed)" >&2
+  echo "== $c: YADE (same initial grains, outlet: $outlet)" >&2
   /usr/bin/time -f "%e %U %S" -o "$d/yade/time.txt" \
     yade -n -x "$here/yade_standing_jump.py" "$scene" "$d/yade" --gate-schedule "$d/granjump/flux.csv" \
-    --initial "$d/initial.csv" >"$d/yade/yade.log" 2>&1 || { echo "yade_crosscheck.sh: YADE failed, see $d/yade/yade.log" >&2; exit 1; }
+    --initial "$d/initial.csv" --outlet "$outlet" >"$d/yade/yade.log" 2>&1 || { echo "yade_crosscheck.sh: YADE failed, see $d/yade/yade.log" >&2; exit 1; }
   for e in granjump yade; do
     "$gj" measure --snapshots "$d/$e/snapshots" --format json >"$d/$e/measure.json" \
       || echo "yade_crosscheck.sh: $c: measure of the $e snapshots failed (exit $?)" >&2

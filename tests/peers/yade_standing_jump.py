@@ -2,7 +2,7 @@
 # engine cross-check of issue 6, item 7 (tests/peers/yade_crosscheck.sh runs it; not part of ctest).
 #
 #   yade -n -x yade_standing_jump.py SCENE.toml OUTDIR [--gate-schedule FLUX.csv] [--initial GRAINS.csv]
-#        [--snapshot-start T_S] [--end-after T_S]
+#        [--snapshot-start T_S] [--end-after T_S] [--outlet replay|control]
 #
 # Paths must be absolute (inside a YADE script __file__ is the launcher). YADE is not needed by granjump's
 # build or tests (Debian: apt-get install yade).
@@ -14,7 +14,11 @@
 #   --gate-schedule  granjump's flux.csv of the same scene: the outlet opening (outlet_opening_m against
 #                    time_s) is replayed, linear between samples; the snapshots start at its first sample
 #                    with strict_test = 1 (granjump's start of snapshots) unless --snapshot-start is given.
-#                    Without it the outlet stays closed and --snapshot-start is required.
+#                    Without it the outlet stays closed (unless --outlet control) and --snapshot-start
+#                    is required.
+#   --outlet         replay (default): the schedule above; control: granjump's feedback controller of the
+#                    outlet opening (standing_jump.cpp, [outlet] keys) acting on this run's own jump estimate
+#                    (opens when the bore passes open_at_fraction of the chute, then holds the jump there).
 #   --initial        the grains to start from, CSV id,r,x,z,vx,vz,wy (`granjump simulate --scene S
 #                    --write-initial FILE --steps 0` writes the same reservoir lattice granjump starts from);
 #                    without it the lattice is rebuilt here with the recipe of lib/src/dem/standing_jump.cpp
@@ -41,9 +45,10 @@
 # What differs: granjump's plates are lines of zero thickness (a grain under a gate touches its lower edge
 # as a point; here the box corner); granjump's tangential spring is projected onto the tangent plane, YADE
 # rotates it with the contact; granjump integrates with velocity Verlet, YADE with leapfrog; the refill's
-# radii and the rebuilt lattice (without --initial) are other random draws; the outlet gate is replayed, not
-# controlled, so it does not react to this run's jump (the "never lower the gate onto grains" rule of
-# granjump is in the schedule already, for granjump's grains).
+# radii and the rebuilt lattice (without --initial) are other random draws; the replayed outlet gate does
+# not react to this run's jump (the "never lower the gate onto grains" rule of granjump is in the schedule
+# already, for granjump's grains); --outlet control runs granjump's controller instead, but the snapshot
+# start stays the one given (granjump's), not this run's own steady-state test.
 import csv
 import json
 import math
@@ -68,7 +73,8 @@ def die(msg):
 
 
 args = sys.argv[1:]
-opts = {"--gate-schedule": None, "--initial": None, "--snapshot-start": None, "--end-after": None}
+opts = {"--gate-schedule": None, "--initial": None, "--snapshot-start": None, "--end-after": None,
+        "--outlet": "replay"}
 pos_args = []
 i = 0
 while i < len(args):
@@ -84,7 +90,7 @@ while i < len(args):
         i += 1
 if len(pos_args) != 2:
     die("usage: yade -n -x yade_standing_jump.py SCENE.toml OUTDIR [--gate-schedule FLUX.csv] "
-        "[--initial GRAINS.csv] [--snapshot-start T_S] [--end-after T_S]")
+        "[--initial GRAINS.csv] [--snapshot-start T_S] [--end-after T_S] [--outlet replay|control]")
 scene_path, outdir = pos_args
 try:
     with open(scene_path, "rb") as f:
@@ -123,9 +129,9 @@ H = float(key("reservoir", "gate_opening_m"))      # m
 fill_h = float(key("reservoir", "fill_height_m"))  # m
 dt = float(key("run", "dt_s"))                     # s
 settle_steps = int(key("run", "settle_steps"))
-every = int(key("steady", "flux_every_steps"))
-n_snap = int(key("output", "snapshots"))
-snap_dt = float(key("output", "snapshot_interval_s"))  # s
+every = int(key("steady", "flux_every_steps", 30))       # granjump defaults (dem/scene.h)
+n_snap = int(key("output", "snapshots", 10))
+snap_dt = float(key("output", "snapshot_interval_s", 0.3))  # s
 init = sc.get("init", {})
 
 # --- damping: YADE's en for granjump's damping ratio (see the header) ---------------------------------
@@ -382,15 +388,17 @@ def sample():
             collider.doSort = True
         n_res += len(added)
     st["n_res_prev"], st["m_res_prev"] = n_res, m_res + inserted_mass
-    # outlet gate: replayed schedule
-    opening = float(np.interp(t, sched_t, sched_open)) if sched_t is not None else 0.0
+    xj, up = estimate_jump(a)
+    st["x_smooth"] += min(1.0, t_sample / 0.3) * (xj - st["x_smooth"])
+    st["xs_hist"].append((t, st["x_smooth"]))
+    if outlet_mode == "control":
+        opening = control_outlet(a, t, xj < L_chute)
+    else:  # replayed schedule, linear between granjump's samples
+        opening = float(np.interp(t, sched_t, sched_open)) if sched_t is not None else 0.0
     if opening != st["opening"]:
         set_plate_low(out_id, opening)
         st["opening"] = opening
         collider.doSort = True
-    xj, up = estimate_jump(a)
-    st["x_smooth"] += min(1.0, t_sample / 0.3) * (xj - st["x_smooth"])
-    st["xs_hist"].append((t, st["x_smooth"]))
     flux_f.write("%.6f,%d,%d,%.6g,%.6g,%.4f,%.4f,%.5f,%.4f,%d\n" % (t, q1, q2, q1_mass / t_sample,
                                                                    q2_mass / t_sample, xj, st["x_smooth"],
                                                                    opening, up, len(gid_of)))
@@ -398,6 +406,33 @@ def sample():
     if len(st["snaps"]) >= n_snap or t >= t_end + 0.5 * t_sample:
         st["done"] = True
         O.pause()
+
+
+def control_outlet(a, t, found):  # granjump's outlet controller (standing_jump.cpp), on this run's jump
+    c = st["ctl"]
+    if c["phase"] == "bore":
+        if st["x_smooth"] <= c["x_target"] and found:
+            c["phase"], c["opened_at"], c["x_target"], c["last_t"] = "control", t, st["x_smooth"], t
+            st["outlet_open_time"] = t
+            return oc_initial
+        return 0.0
+    if t - c["last_t"] >= oc_interval - 0.5 * t_sample:
+        hist = [p for p in st["xs_hist"] if p[0] >= t - drift_window]
+        v_jump = 0.0
+        if len(hist) >= 2:
+            p0, p1 = hist[len(hist) - 10 if len(hist) > 10 else 0], hist[-1]
+            if p1[0] > p0[0]:
+                v_jump = (p1[1] - p0[1]) / (p1[0] - p0[0])
+        rate = H / (L_chute - x_gate) * (oc_gain_x * (c["x_target"] - st["x_smooth"]) - oc_gain_v * v_jump)
+        c["rate"] = min(0.2, max(-0.2, rate))   # m/s: granjump's largest gate speed
+        c["last_t"] = t
+    op = st["opening"]
+    nxt = min(oc_max, max(0.0, op + c["rate"] * t_sample))
+    if nxt < op:  # never lower the gate onto grains passing under it
+        under = (np.abs(a[:, 1] - L_chute) < a[:, 0]) & (a[:, 2] < op)
+        topz = float((a[under, 2] + a[under, 0]).max()) if under.any() else 0.0
+        nxt = max(nxt, min(op, topz))
+    return nxt
 
 
 def check_contacts():  # the pair and wall parameters YADE derived, against granjump's formulas
@@ -424,6 +459,18 @@ def check_contacts():  # the pair and wall parameters YADE derived, against gran
 
 
 st["next_gid"] = next_gid
+outlet_mode = opts["--outlet"]
+if outlet_mode not in ("replay", "control"):
+    die("--outlet '%s'; valid: replay (granjump's schedule, needs --gate-schedule) or control" % outlet_mode)
+if outlet_mode == "replay" and sched_t is None:
+    outlet_mode = "closed"
+oc = sc.get("outlet", {})
+oc_initial, oc_max = float(oc.get("initial_opening_m", 0.0)), float(oc.get("max_opening_m", 1e9))  # m
+oc_gain_x, oc_gain_v = float(oc.get("gain_position_per_s", 0.0)), float(oc.get("gain_velocity", 0.0))
+oc_interval = float(oc.get("controller_interval_s", 0.0))  # s
+drift_window = float(key("steady", "drift_window_s", 3.0))  # s (granjump default 3)
+st["ctl"] = {"phase": "bore", "x_target": x_gate + float(oc.get("open_at_fraction", 0.5)) * (L_chute - x_gate),
+             "rate": 0.0, "last_t": -1.0}
 O.engines = [
     ForceResetter(),
     InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()], label="collider"),
@@ -457,7 +504,8 @@ with open(os.path.join(outdir, "snapshots", "snapshots.toml"), "w") as f:
 hist = [x for (t, x) in st["xs_hist"] if t >= snap_start - 1e-9]
 run = {
     "engine": "yade", "yade_version": yade_version, "scene": scene_path, "initial": opts["--initial"],
-    "gate_schedule": opts["--gate-schedule"], "outlet": "replayed" if sched_t is not None else "closed",
+    "gate_schedule": opts["--gate-schedule"], "outlet": outlet_mode,
+    "outlet_open_s": st.get("outlet_open_time"),
     "en_yade": en, "beta": beta, "contact_check": st["contact_check"],
     "times": {"gate_open_s": st.get("gate_open_time"), "snapshot_start_s": snap_start, "end_s": O.time},
     "grains": {"initial": n_initial, "end": len(gid_of), "max": st.get("grains_max", 0),
