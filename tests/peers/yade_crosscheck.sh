@@ -4,14 +4,16 @@
 # `granjump validate` uses them), printed as a markdown table with the relative differences (YADE vs
 # granjump) and each engine's wall and CPU time. Not part of ctest: it takes minutes per case.
 #
-#   tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control] CASE...
+#   tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control]
+#                                  [--table-only] CASE...
 #
 # CASE: a case name of data/validation/index.toml (its scene is data/validation/scenes/CASE.toml).
 # --out DIR (default yade-crosscheck/ in the current directory) receives per case:
 #   CASE/initial.csv           the reservoir lattice granjump starts from (`simulate --write-initial`)
 #   CASE/granjump/{simulate.json,flux.csv,snapshots/,measure.json,time.txt}
 #   CASE/yade/{run.json,flux.csv,snapshots/,measure.json,time.txt,yade.log}
-# and table.md (the table printed at the end). --granjump BIN defaults to $GRANJUMP, else build/app/granjump
+# and table.md (the table printed at the end). --table-only: run nothing, print the table of what --out
+# already holds (e.g. after a YADE run started by hand with the same inputs). --granjump BIN defaults to $GRANJUMP, else build/app/granjump
 # of the source tree. --fidelity defaults to paper (the scene files are written at paper fidelity; YADE runs
 # the scene file's values, so only paper compares like with like).
 # How YADE runs the scene and what differs from granjump: tests/peers/yade_standing_jump.py (header).
@@ -27,6 +29,7 @@ out=yade-crosscheck
 gj=${GRANJUMP:-$root/build/app/granjump}
 fidelity=paper
 outlet=replay
+table_only=0
 cases=()
 while (($#)); do
   case $1 in
@@ -34,13 +37,14 @@ while (($#)); do
     --granjump) gj=${2:?--granjump needs a path}; shift 2 ;;
     --fidelity) fidelity=${2:?--fidelity needs a level}; shift 2 ;;
     --outlet) outlet=${2:?--outlet needs replay or control}; shift 2 ;;
+    --table-only) table_only=1; shift ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
-    -*) echo "yade_crosscheck.sh: unknown option '$1' (valid: --out, --granjump, --fidelity, --outlet)" >&2; exit 2 ;;
+    -*) echo "yade_crosscheck.sh: unknown option '$1' (valid: --out, --granjump, --fidelity, --outlet, --table-only)" >&2; exit 2 ;;
     *) cases+=("$1"); shift ;;
   esac
 done
 if ((${#cases[@]} == 0)); then
-  echo "usage: tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control] CASE..." >&2
+  echo "usage: tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control] [--table-only] CASE..." >&2
   exit 2
 fi
 [[ -x $gj ]] || { echo "yade_crosscheck.sh: granjump binary '$gj' not found (build it or give --granjump)" >&2; exit 2; }
@@ -50,6 +54,7 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 
 for c in "${cases[@]}"; do
+  ((table_only)) && break
   scene=$root/data/validation/scenes/$c.toml
   [[ -f $scene ]] || { echo "yade_crosscheck.sh: case '$c': no scene $scene (cases: data/validation/index.toml)" >&2; exit 2; }
   d=$out/$c
