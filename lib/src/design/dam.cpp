@@ -115,33 +115,32 @@ DesignInput resolve_design_input(const DesignCase& c) {
   in.coefficients = c.coefficients.value_or(default_coefficient_set());
 
   ChainInput& x = in.chain;
-  x.h_m = checked(c, "h", {}, [](double v) { return v > 0; }, "h > 0 m");
-  x.u_m_s = checked(c, "u", {}, [](double v) { return v > 0; }, "u > 0 m/s (flow down the slope)");
-  x.phi = checked(c, "phi", {}, [](double v) { return v > 0 && v < 1; }, "0 < phi < 1");
-  in.slope_deg = checked(c, "slope_deg", {}, [](double v) { return v > 0 && v < 90; }, "0 < slope_deg < 90");
+  x.h_m = checked(c, "h", {}, chain_input_range::h, "h > 0 m");
+  x.u_m_s = checked(c, "u", {}, chain_input_range::u, "u > 0 m/s (flow down the slope)");
+  x.phi = checked(c, "phi", {}, chain_input_range::phi, "0 < phi < 1");
+  in.slope_deg = checked(c, "slope_deg", {}, chain_input_range::slope_deg, "0 < slope_deg < 90");
   x.slope_rad = degrees_to_radians(in.slope_deg);
-  x.d_m = checked(c, "d", {}, [&](double v) { return v > 0 && v < x.h_m; },
+  x.d_m = checked(c, "d", {}, [&](double v) { return chain_input_range::d(v, x.h_m); },
                   "0 < d < h (a flow at least one grain thick)");
   in.phi_down_defaulted = !c.phi_down;
   const double phi = x.phi;
-  x.phi_down = checked(c, "phi_down", random_close_packing(in.dim), [&](double v) { return v >= phi && v < 1; },
+  x.phi_down = checked(c, "phi_down", random_close_packing(in.dim), [&](double v) { return chain_input_range::phi_down(v, phi); },
                        "phi <= phi_down < 1 (the jump compacts the flow)");
   if (x.phi_down < phi)
     throw InputError(fmt::format("phi{} = {}: exceeds the default phi_down = {} (random close packing, sec. 2.2); "
                                  "expected phi < phi_down, or set phi_down",
                                  origin_of(c, "phi"), phi, x.phi_down));
-  auto non_negative = [](double v) { return v >= 0; };
-  if (c.mu_b) in.mu_b = checked(c, "mu_b", {}, non_negative, "mu_b >= 0");
+  if (c.mu_b) in.mu_b = checked(c, "mu_b", {}, chain_input_range::friction, "mu_b >= 0");
   in.mu_eff_defaulted = !c.mu_eff;
   if (!c.mu_eff && !c.mu_b)
     throw InputError("missing input 'mu_b' (basal friction coefficient): set mu_b, or mu_eff for the jump directly");
-  x.mu_eff = c.mu_eff ? checked(c, "mu_eff", {}, non_negative, "mu_eff >= 0") : *in.mu_b;
+  x.mu_eff = c.mu_eff ? checked(c, "mu_eff", {}, chain_input_range::friction, "mu_eff >= 0") : *in.mu_b;
   if (c.mu) in.mu = checked(c, "mu", {}, [](double v) { return v > 0; }, "mu > 0");
-  x.k = checked(c, "k", 1.0, [](double v) { return v > 0; }, "k > 0");
-  x.rho_p_kg_m3 = checked(c, "rho_p", 2500.0, [](double v) { return v > 0; }, "rho_p > 0 kg/m^3");
-  x.snow_depth_m = checked(c, "snow_depth", 0.0, non_negative, "snow_depth >= 0 m");
-  x.freeboard_m = checked(c, "freeboard", 0.0, non_negative, "freeboard >= 0 m");
-  x.runup_lambda = checked(c, "runup_lambda", 1.0, [](double v) { return v >= 1; },
+  x.k = checked(c, "k", 1.0, chain_input_range::k, "k > 0");
+  x.rho_p_kg_m3 = checked(c, "rho_p", 2500.0, chain_input_range::rho_p, "rho_p > 0 kg/m^3");
+  x.snow_depth_m = checked(c, "snow_depth", 0.0, chain_input_range::allowance, "snow_depth >= 0 m");
+  x.freeboard_m = checked(c, "freeboard", 0.0, chain_input_range::allowance, "freeboard >= 0 m");
+  x.runup_lambda = checked(c, "runup_lambda", 1.0, chain_input_range::runup_lambda,
                            "runup_lambda >= 1 (1 = no energy loss, an upper bound)");
   return in;
 }

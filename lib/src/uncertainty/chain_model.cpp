@@ -66,20 +66,21 @@ const char* describe(SampleCause c) {
 
 namespace {
 
-// Same ranges as resolve_design_input (design/dam.cpp), per sample.
+// The ranges of resolve_design_input (design/dam.cpp), from their one definition (design/chain.h).
 SampleCause check(const ChainInput& x, double gamma) {
-  if (!(x.h_m > 0)) return SampleCause::bad_h;
-  if (!(x.u_m_s > 0)) return SampleCause::bad_u;
-  if (!(x.phi > 0 && x.phi < 1)) return SampleCause::bad_phi;
-  if (!(x.slope_rad > 0 && x.slope_rad < 0.5 * pi)) return SampleCause::bad_slope;
-  if (!(x.d_m > 0 && x.d_m < x.h_m)) return SampleCause::bad_d;
-  if (!(x.phi_down >= x.phi && x.phi_down < 1)) return SampleCause::bad_phi_down;
-  if (!(x.mu_eff >= 0)) return SampleCause::bad_mu_eff;
-  if (!(x.k > 0)) return SampleCause::bad_k;
-  if (!(x.rho_p_kg_m3 > 0)) return SampleCause::bad_rho_p;
-  if (!(x.snow_depth_m >= 0)) return SampleCause::bad_snow_depth;
-  if (!(x.freeboard_m >= 0)) return SampleCause::bad_freeboard;
-  if (!(x.runup_lambda >= 1)) return SampleCause::bad_runup_lambda;
+  namespace r = chain_input_range;
+  if (!r::h(x.h_m)) return SampleCause::bad_h;
+  if (!r::u(x.u_m_s)) return SampleCause::bad_u;
+  if (!r::phi(x.phi)) return SampleCause::bad_phi;
+  if (!r::slope_rad(x.slope_rad)) return SampleCause::bad_slope;
+  if (!r::d(x.d_m, x.h_m)) return SampleCause::bad_d;
+  if (!r::phi_down(x.phi_down, x.phi)) return SampleCause::bad_phi_down;
+  if (!r::friction(x.mu_eff)) return SampleCause::bad_mu_eff;
+  if (!r::k(x.k)) return SampleCause::bad_k;
+  if (!r::rho_p(x.rho_p_kg_m3)) return SampleCause::bad_rho_p;
+  if (!r::allowance(x.snow_depth_m)) return SampleCause::bad_snow_depth;
+  if (!r::allowance(x.freeboard_m)) return SampleCause::bad_freeboard;
+  if (!r::runup_lambda(x.runup_lambda)) return SampleCause::bad_runup_lambda;
   if (!(gamma > 0)) return SampleCause::bad_gamma;
   return SampleCause::valid;
 }
@@ -111,19 +112,20 @@ ChainSweepModel::ChainSweepModel(const SweepSpec& spec, const ScalingCoefficient
     return v.value_or(fallback);
   };
   ChainInput& x = base_;
-  x.h_m = single("h", 0, [](double v) { return v > 0; }, "h > 0 m");
-  x.u_m_s = single("u", 0, [](double v) { return v > 0; }, "u > 0 m/s");
-  x.phi = single("phi", 0, [](double v) { return v > 0 && v < 1; }, "0 < phi < 1");
-  x.slope_rad = degrees_to_radians(single("slope_deg", 0, [](double v) { return v > 0 && v < 90; }, "0 < slope_deg < 90"));
+  namespace range = chain_input_range;
+  x.h_m = single("h", 0, range::h, "h > 0 m");
+  x.u_m_s = single("u", 0, range::u, "u > 0 m/s");
+  x.phi = single("phi", 0, range::phi, "0 < phi < 1");
+  x.slope_rad = degrees_to_radians(single("slope_deg", 0, range::slope_deg, "0 < slope_deg < 90"));
   x.d_m = single("d", 0, [](double v) { return v > 0; }, "d > 0 m");
   x.phi_down = single("phi_down", random_close_packing(dim), [](double v) { return v > 0 && v < 1; }, "0 < phi_down < 1");
-  const double mu_b = single("mu_b", 0, [](double v) { return v >= 0; }, "mu_b >= 0");
-  x.mu_eff = mu_eff_follows_mu_b_ ? mu_b : single("mu_eff", 0, [](double v) { return v >= 0; }, "mu_eff >= 0");
-  x.k = single("k", 1.0, [](double v) { return v > 0; }, "k > 0");
-  x.rho_p_kg_m3 = single("rho_p", 2500.0, [](double v) { return v > 0; }, "rho_p > 0 kg/m^3");
-  x.snow_depth_m = single("snow_depth", 0.0, [](double v) { return v >= 0; }, "snow_depth >= 0 m");
-  x.freeboard_m = single("freeboard", 0.0, [](double v) { return v >= 0; }, "freeboard >= 0 m");
-  x.runup_lambda = single("runup_lambda", 1.0, [](double v) { return v >= 1; }, "runup_lambda >= 1");
+  const double mu_b = single("mu_b", 0, range::friction, "mu_b >= 0");
+  x.mu_eff = mu_eff_follows_mu_b_ ? mu_b : single("mu_eff", 0, range::friction, "mu_eff >= 0");
+  x.k = single("k", 1.0, range::k, "k > 0");
+  x.rho_p_kg_m3 = single("rho_p", 2500.0, range::rho_p, "rho_p > 0 kg/m^3");
+  x.snow_depth_m = single("snow_depth", 0.0, range::allowance, "snow_depth >= 0 m");
+  x.freeboard_m = single("freeboard", 0.0, range::allowance, "freeboard >= 0 m");
+  x.runup_lambda = single("runup_lambda", 1.0, range::runup_lambda, "runup_lambda >= 1");
   base_gamma_ = single("gamma", coefficients.gamma, [](double v) { return v > 0; }, "gamma > 0");
 
   static const std::vector<std::pair<const char*, Slot>> slot_of = {

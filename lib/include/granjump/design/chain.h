@@ -24,6 +24,24 @@ struct ChainInput {
   double runup_lambda = 1;   // energy-loss factor of the run-up criterion, >= 1
 };
 
+// Valid range of each chain input, defined once: `size` (resolve_design_input in design/dam.cpp) turns
+// a violation into an InputError naming the key, the sweep (uncertainty/chain_model.cpp) into a
+// per-sample cause. SI units; the slope in degrees as the case file gives it, or in radians.
+namespace chain_input_range {
+inline constexpr bool h(double v) { return v > 0; }                 // m
+inline constexpr bool u(double v) { return v > 0; }                 // m/s, down the slope
+inline constexpr bool phi(double v) { return v > 0 && v < 1; }
+inline constexpr bool slope_deg(double v) { return v > 0 && v < 90; }
+inline constexpr bool slope_rad(double v) { return v > 0 && v < 0.5 * pi; }
+inline constexpr bool d(double v, double h_m) { return v > 0 && v < h_m; }  // m: at least one grain thick
+inline constexpr bool phi_down(double v, double phi) { return v >= phi && v < 1; }  // the jump compacts
+inline constexpr bool friction(double v) { return v >= 0; }          // mu_b, mu_eff
+inline constexpr bool k(double v) { return v > 0; }
+inline constexpr bool rho_p(double v) { return v > 0; }             // kg/m^3
+inline constexpr bool allowance(double v) { return v >= 0; }        // snow_depth, freeboard [m]
+inline constexpr bool runup_lambda(double v) { return v >= 1; }     // 1 = no energy loss
+}  // namespace chain_input_range
+
 struct ChainCoefficients {
   double alpha = 0, beta = 0, gamma = 0;
 };
