@@ -18,7 +18,7 @@ namespace {
 struct ValidateCliOptions {
   std::vector<std::string> cases;
   bool all = false;
-  std::string fidelity = "quick", results = "validation-results", coefficients, table, index;
+  std::string fidelity = "index", results = "validation-results", coefficients, table, index, plot;
   int threads = 1;
 };
 
@@ -32,12 +32,15 @@ void register_validate(CLI::App& app) {
   auto* a = sub->add_flag("--all", opt->all, "every case of the index");
   auto* t = sub->add_option("--table", opt->table, "no simulation: check the facts and predictions on this results CSV");
   c->excludes(a), c->excludes(t), a->excludes(t);
-  sub->add_option("--fidelity", opt->fidelity, "DEM fidelity: paper, medium or quick (default quick)")
-      ->check(CLI::IsMember({"paper", "medium", "quick"}));
+  sub->add_option("--fidelity", opt->fidelity,
+                  "DEM fidelity: paper, medium, quick, or index (default): each case at the level of the committed "
+                  "results (index defaults fidelity_2d / fidelity_3d)")
+      ->check(CLI::IsMember({"paper", "medium", "quick", "index"}));
   sub->add_option("--threads", opt->threads, "DEM threads per case (default 1)");
   sub->add_option("--results", opt->results, "results directory (default validation-results); resumable");
   sub->add_option("--coefficients", opt->coefficients, "coefficient set name or TOML file for the predictions");
   sub->add_option("--index", opt->index, "case index (default data/validation/index.toml)");
+  sub->add_option("--plot", opt->plot, "write the figure-4/6/7 equivalents (PNG, gnuplot) into this directory");
   sub->callback([opt]() {
     ValidationRun run;
     if (!opt->table.empty()) {
@@ -57,6 +60,8 @@ void register_validate(CLI::App& app) {
       run = run_validation(o);
     }
     fmt::print("{}", run.report());
+    if (!opt->plot.empty())
+      for (const auto& f : write_validation_plots(run, opt->plot)) fmt::print("plot: {}\n", f);
     if (opt->table.empty()) fmt::print("results written to {}/ (results.csv, predictions.csv, validation.json)\n", opt->results);
     if (any_fact_failed(run.facts))
       throw CheckFailedError("validate: at least one checked paper fact FAILED (exit code 4)");

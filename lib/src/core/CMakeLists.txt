@@ -6,6 +6,7 @@ target_sources(granjump PRIVATE
   jump_balance.cpp
   coefficients.cpp
   atomic_file.cpp
+  gnuplot.cpp
   interrupt.cpp)
 
 # F - 1 near F = 1 in binary128 (flow.cpp) where libquadmath exists (GCC's runtime, x86-64 and others).

@@ -235,11 +235,11 @@ void apply_fidelity(Scene& s, const std::string& level) {
     return;
   }
   if (level == "quick") {
-    // Softer contacts at the paper's dt / contact-time ratio: E/2 in 2-D; in 3-D E/10, i.e. the
-    // paper's 2-D stiffness (1e6 Pa at E = 1e7), dt x sqrt(10). Full chute (a shorter one moves the jump
-    // and changed L by a factor 2.4, manuals/validation.md); shorter strict windows; 3-D width 5 d;
-    // shorter periodic runs.
-    const double soften = s.dim == Dimension::three_d ? 10.0 : 2.0;
+    // 3-D: softer contacts at the paper's dt / contact-time ratio, E/10 = the paper's 2-D stiffness (1e6 Pa),
+    // dt x sqrt(10), width 5 d. 2-D keeps the paper's contacts (E/2 let the front hitting the closed outlet
+    // of the 35 deg case overlap 0.5 d). Both: full chute (a 2/3 chute moved the jump and changed L by a
+    // factor 2.4, manuals/validation.md), strict windows 1.5 s; shorter periodic runs.
+    const double soften = s.dim == Dimension::three_d ? 10.0 : 1.0;
     if (s.grains.kn_n_m > 0) s.grains.kn_n_m /= soften;
     else s.grains.E_pa /= soften;
     s.run.dt_s *= std::sqrt(soften);

@@ -20,7 +20,7 @@ const char* criterion_label(DamCriterion c) {
 
 std::string coefficient_line(const ScalingCoefficients& c) {
   return fmt::format("{} ({}, {}): alpha = {:.4g}, beta = {:.4g}, gamma = {:.4g} (ln-sd {:.3g})", c.name,
-                     to_string(c.dim), c.provisional ? "PROVISIONAL" : "calibrated", c.alpha, c.beta, c.gamma,
+                     to_string(c.dim), c.provisional ? "PROVISIONAL" : "calibrated on granjump's DEM runs", c.alpha, c.beta, c.gamma,
                      c.gamma_log_sd);
 }
 
@@ -33,7 +33,8 @@ std::string DesignResult::brief_report() const {
       "jump length L = {:.3f} m (L/h = {:.3f}), height behind the jump h2 = {:.3f} m (h2/h = {:.4f})\n"
       "load on the dam {:.4g} kN/m; F = {:.4g}, coefficients {}\n",
       o.required_height_m, criterion_label(o.governing), o.length_m, o.length_over_h, o.downstream_height_m,
-      o.height_ratio, o.load_per_width_n_m / 1e3, o.froude, coefficients.provisional ? "PROVISIONAL" : "calibrated");
+      o.height_ratio, o.load_per_width_n_m / 1e3, o.froude,
+      coefficients.provisional ? "PROVISIONAL" : fmt::format("{} (calibrated on granjump's DEM runs)", coefficients.name));
   for (const auto& w : warnings) s += fmt::format("warning: {}\n", w);
   return s;
 }

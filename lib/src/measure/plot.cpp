@@ -1,50 +1,18 @@
 // Plots of a jump measurement with gnuplot (pngcairo terminal: PNG files, no display needed).
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
 #include "granjump/core/atomic_file.h"
 #include "granjump/core/errors.h"
+#include "granjump/core/gnuplot.h"
 #include "granjump/measure/measure.h"
-
-extern char** environ;
 
 namespace granjump::measure {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-// gnuplot string literal: single quotes, a quote doubled.
-std::string quoted(const fs::path& p) {
-  std::string s = "'";
-  for (char c : p.string()) s += c == '\'' ? std::string("''") : std::string(1, c);
-  return s + "'";
-}
-
-void run_gnuplot(const fs::path& script) {
-  const std::string prog = "gnuplot", arg = script.string();
-  char* argv[] = {const_cast<char*>(prog.c_str()), const_cast<char*>(arg.c_str()), nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, "gnuplot", nullptr, nullptr, argv, environ);
-  if (rc != 0)
-    throw std::runtime_error(fmt::format("--plot: cannot run gnuplot ({}); install the Debian package gnuplot-nox",
-                                         std::strerror(rc)));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error("--plot: waiting for gnuplot failed");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(fmt::format("--plot: gnuplot failed on {} (exit status {})", arg,
-                                         WIFEXITED(status) ? WEXITSTATUS(status) : -1));
-}
-
-}  // namespace
 
 std::vector<std::string> write_measure_plots(const MeasureResult& r, const std::string& dir_name) {
   const fs::path dir(dir_name);
@@ -71,7 +39,7 @@ std::vector<std::string> write_measure_plots(const MeasureResult& r, const std::
   const fs::path tmp1 = dir / ".jump_profiles.png.tmp", tmp2 = dir / ".start_velocity_profile.png.tmp";
   std::string gp;
   gp += "set terminal pngcairo size 1000,1100 font ',10'\n";
-  gp += fmt::format("set output {}\n", quoted(tmp1));
+  gp += fmt::format("set output {}\n", gnuplot_quoted(tmp1));
   gp += fmt::format("set multiplot layout 4,1 title \"{} ({}): jump start {:.3f} m, end {:.3f} m, L = {:.3f} m, F = "
                     "{:.3f}\"\n",
                     fs::path(r.source).filename().string(), granjump::to_string(r.dim), r.start_m, r.end_m, r.length_m,
@@ -80,7 +48,7 @@ std::vector<std::string> write_measure_plots(const MeasureResult& r, const std::
   gp += fmt::format("set arrow 1 from first {0},graph 0 to first {0},graph 1 nohead lc rgb 'forest-green' lw 2\n",
                     r.start_m);
   gp += fmt::format("set arrow 2 from first {0},graph 0 to first {0},graph 1 nohead lc rgb 'red' lw 2\n", r.end_m);
-  gp += fmt::format("d = {}\n", quoted(profiles));
+  gp += fmt::format("d = {}\n", gnuplot_quoted(profiles));
   gp += "set ylabel 'h [m]'\nplot d u 1:7 w l lc rgb 'gray' t 'h raw', d u 1:2 w l lw 2 lc rgb 'black' t 'h filtered'\n";
   gp += "set ylabel 'u [m/s]'\nplot d u 1:8 w l lc rgb 'gray' t 'u raw', d u 1:3 w l lw 2 lc rgb 'blue' t 'u filtered', "
         "d u 1:5 w l lc rgb 'orange' t 'u_s coarse-grained', d u 1:6 w l lc rgb 'purple' t 'u_s grain-based'\n";
@@ -91,11 +59,11 @@ std::vector<std::string> write_measure_plots(const MeasureResult& r, const std::
         "'du/dx (filtered u)'\n";
   gp += "unset multiplot\nunset arrow\nunset xlabel\n";
   gp += "set terminal pngcairo size 700,600 font ',10'\n";
-  gp += fmt::format("set output {}\n", quoted(tmp2));
+  gp += fmt::format("set output {}\n", gnuplot_quoted(tmp2));
   gp += fmt::format("set title \"velocity profile at the jump start x = {:.3f} m (h = {:.3f} m){}\"\n", p.x_m, p.h_m,
                     p.fit.valid ? fmt::format(", Bagnold fit R^2 = {:.3f}", p.fit.r_squared) : std::string());
   gp += "set xlabel 'u [m/s]'\nset ylabel 'z [m]'\nset key top left\n";
-  gp += fmt::format("c = {}\n", quoted(column));
+  gp += fmt::format("c = {}\n", gnuplot_quoted(column));
   gp += "plot c u 2:1 w lp pt 7 ps 0.6 lc rgb 'blue' t 'coarse-grained u(z)', c u 4:1 w l lw 2 lc rgb 'red' t "
         "'u_s + A[1-(1-z/h)^{3/2}]'\n";
   gp += "unset output\n";

@@ -6,4 +6,5 @@ target_sources(granjump PRIVATE
   calibration.cpp
   paper_facts.cpp
   case_set.cpp
-  validate.cpp)
+  validate.cpp
+  plot.cpp)

@@ -535,8 +535,9 @@ std::string coefficient_file_text(const Calibration& c, const CalibrationProvena
       fmt::arg("beta", toml_number(round_sig(c.beta, 7))), fmt::arg("gamma", toml_number(round_sig(c.gamma, 7))),
       fmt::arg("sd", toml_number(round_sig(c.gamma_log_sd, 6))));
   s += fmt::format("\n[provenance]\nsummary = {}\n",
-                   toml_string(fmt::format("fitted by granjump calibrate to {} {} case(s) of {} (fidelity {}): beta "
-                                           "from (4.2), gamma from (4.3), alpha = gamma/beta",
+                   toml_string(fmt::format("calibrated on granjump's own DEM simulations, not the paper's (unpublished) fit: granjump "
+                                           "calibrate on {} {} case(s) of {} (fidelity {}); beta from (4.2), gamma from (4.3), "
+                                           "alpha = gamma/beta",
                                            c.rows_used, dim, p.data_file, fid)));
   s += fmt::format("data_file = {}\ncase_set = {}\ncases = [{}]\nfidelity = [{}]\ncommit = {}\ncommand = {}\ndate = {}\n",
                    toml_string(p.data_file), toml_string(p.case_set.empty() ? "unknown" : p.case_set),

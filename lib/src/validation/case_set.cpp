@@ -97,6 +97,11 @@ std::vector<ValidationCase> read_case_index(const fs::path& file) {
     v.why = (*c)["why"].value_or(std::string{});
     if (v.why.empty()) throw InputError(fmt::format("{}: case '{}': key 'why' is missing (say why the case is there)",
                                                     file.string(), v.name));
+    const std::string dflt = t["defaults"][dim == "2d" ? "fidelity_2d" : "fidelity_3d"].value_or(std::string("quick"));
+    v.fidelity = (*c)["fidelity"].value_or(dflt);
+    if (v.fidelity != "paper" && v.fidelity != "medium" && v.fidelity != "quick")
+      throw InputError(fmt::format("{}: case '{}': fidelity '{}' (key 'fidelity' or defaults.fidelity_{}): expected "
+                                   "paper, medium or quick", file.string(), v.name, v.fidelity, dim));
     const auto scene = (*c)["scene"].value<std::string>();
     v.scene = file.parent_path() / (scene ? *scene : "scenes/" + v.name + ".toml");
     out.push_back(std::move(v));

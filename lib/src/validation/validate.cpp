@@ -174,7 +174,9 @@ ValidationRun run_validation(const ValidateOptions& o) {
     }
   }
   // Validate every scene before the first (long) run.
-  for (const auto& c : chosen) (void)dem::load_scene(c.scene, o.fidelity);
+  // "index": each case at the level of the committed results (ValidationCase::fidelity).
+  auto level_of = [&o](const ValidationCase& c) { return o.fidelity == "index" ? c.fidelity : o.fidelity; };
+  for (const auto& c : chosen) (void)dem::load_scene(c.scene, level_of(c));
 
   const std::string set = o.coefficients.empty() ? default_coefficient_set() : o.coefficients;
   ValidationRun run;
@@ -189,16 +191,17 @@ ValidationRun run_validation(const ValidateOptions& o) {
     out.name = vc.name, out.dim = vc.dim;
     const fs::path dir = o.results_dir / "cases" / vc.name;
     const fs::path result_file = dir / "result.csv";
+    const std::string fidelity = level_of(vc);
     const auto& coef = vc.dim == Dimension::two_d ? run.coefficients_2d : run.coefficients_3d;
     if (fs::exists(result_file)) {
       const auto rows = read_results_csv(result_file);
       if (rows.size() != 1 || rows[0].case_name != vc.name)
         throw InputError(fmt::format("{}: expected one row for case '{}'; remove the file to re-run the case",
                                      result_file.string(), vc.name));
-      if (rows[0].fidelity != o.fidelity)
+      if (rows[0].fidelity != fidelity)
         throw InputError(fmt::format("{}: case '{}' was run at fidelity '{}', not '{}'; use another --results "
                                      "directory or remove the file", result_file.string(), vc.name, rows[0].fidelity,
-                                     o.fidelity));
+                                     fidelity));
       out.has_result = true, out.status = "resumed", out.result = rows[0];
       out.prediction = predict_case(out.result, coef);
       say(o, fmt::format("{}: result exists, not re-run ({})", vc.name, result_file.string()));
@@ -213,12 +216,12 @@ ValidationRun run_validation(const ValidateOptions& o) {
     fs::create_directories(dir, ec);
     fs::remove_all(dir / "snapshots", ec);  // never measure stale snapshots of an interrupted run
     for (const char* stale : {"status.json", "simulate.json", "measure.json", "flux.csv"}) fs::remove(dir / stale, ec);
-    dem::Scene scene = dem::load_scene(vc.scene, o.fidelity);
+    dem::Scene scene = dem::load_scene(vc.scene, fidelity);
     scene.run.threads = o.threads;
     scene.output.snapshot_dir = dir / "snapshots";
     scene.output.flux_csv = dir / "flux.csv";
     if (scene.output.snapshots < 10) scene.output.snapshots = 10;  // the paper: at least 10 (sec. 2.2)
-    say(o, fmt::format("{}: simulating ({} fidelity, {} thread(s))", vc.name, o.fidelity, o.threads));
+    say(o, fmt::format("{}: simulating ({} fidelity, {} thread(s))", vc.name, fidelity, o.threads));
     dem::RunOptions ro;
     ro.threads = o.threads;
     dem::StandingJumpResult sim;
@@ -233,7 +236,7 @@ ValidationRun run_validation(const ValidateOptions& o) {
     write_file_atomically(dir / "simulate.json", sim.to_json());
     auto record_failure = [&](const std::string& why) {
       out.status = why;
-      nlohmann::json st = {{"case", vc.name}, {"fidelity", o.fidelity}, {"status", why}};
+      nlohmann::json st = {{"case", vc.name}, {"fidelity", fidelity}, {"status", why}};
       write_file_atomically(dir / "status.json", st.dump(2) + "\n");
       say(o, fmt::format("{}: no result: {}", vc.name, why));
       run.cases.push_back(out);
@@ -259,7 +262,7 @@ ValidationRun run_validation(const ValidateOptions& o) {
     r.h_star_m = m.downstream.h_m, r.u_star_m_s = m.downstream.u_m_s, r.phi_star = m.downstream.phi;
     r.bagnold_r2 = m.start_profile.fit.valid ? m.start_profile.fit.r_squared : not_measured;
     r.wall_time_s = sim.wall_s;
-    r.fidelity = o.fidelity, r.engine = "granjump";
+    r.fidelity = fidelity, r.engine = "granjump";
     r.notes = fmt::format("u_s coarse-grained (grain-based {:.4g} m/s); paper steady test at {:.2f} s, strict at {:.2f} s",
                           m.incoming.slip_grain_m_s, sim.paper_steady_time_s, sim.strict_steady_time_s);
     if (!(r.L_m > 0) || !(r.h_m > 0) || !(r.u_m_s > 0) || !(r.phi > 0)) {

@@ -72,13 +72,14 @@ TEST(DemScene, ThreeDDefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(s.width_m, 10 * s.grains.d_m);
 }
 
-TEST(DemScene, QuickFidelityKeepsTheTimeStepRatio) {
-  Scene paper = load_scene(scenes / "uniform-chute-2d.toml");
+TEST(DemScene, QuickFidelityIn2DKeepsThePapersContacts) {
+  Scene paper = load_scene(scenes / "jump-2d-h10.toml");
   Scene quick = paper;
   apply_fidelity(quick, "quick");
-  // contact time scales as 1/sqrt(k): 2x softer -> sqrt(2)x longer, and so does dt
-  EXPECT_NEAR(binary_contact_time_s(quick) / binary_contact_time_s(paper), std::sqrt(2.0), 1e-12);
-  EXPECT_DOUBLE_EQ(quick.run.dt_s / paper.run.dt_s, std::sqrt(2.0));
+  EXPECT_DOUBLE_EQ(binary_contact_time_s(quick), binary_contact_time_s(paper));
+  EXPECT_DOUBLE_EQ(quick.run.dt_s, paper.run.dt_s);
+  EXPECT_EQ(quick.run.settle_steps, paper.run.settle_steps);
+  EXPECT_DOUBLE_EQ(quick.steady.drift_window_s, std::min(paper.steady.drift_window_s, 1.5));
   EXPECT_THROW(apply_fidelity(quick, "ultra"), InputError);
 }
 

@@ -90,6 +90,34 @@ TEST(CaseSet, RejectsCasesOutsideThePapersRanges) {
   EXPECT_NE(error(good).find("key 'format'"), std::string::npos);
 }
 
+TEST(CaseSet, FidelityOfTheCommittedResultsFromDefaultsOrTheCase) {
+  const auto p = std::filesystem::temp_directory_path() / "gj_index_fid.toml";
+  const std::string head = "format = \"granjump-validation-index-1\"\n[defaults]\nfidelity_3d = 'medium'\n";
+  const std::string c2 = "[[case]]\nname='a'\ndim='2d'\nslope_deg=24.0\nmu_b=0.24\nmu=0.54\nH_over_d=10\n"
+                         "d_m=0.04\nexpected_regime='moderate'\nwhy='x'\n";
+  std::string c3 = c2;
+  c3.replace(c3.find("name='a'"), 8, "name='b'");
+  c3.replace(c3.find("dim='2d'"), 8, "dim='3d'");
+  std::string c4 = c3 + "fidelity='paper'\n";
+  c4.replace(c4.find("name='b'"), 8, "name='c'");
+  std::ofstream(p) << head + c2 + c3 + c4;
+  const auto cases = read_case_index(p);
+  ASSERT_EQ(cases.size(), 3u);
+  EXPECT_EQ(cases[0].fidelity, "quick");   // no fidelity_2d: quick
+  EXPECT_EQ(cases[1].fidelity, "medium");  // defaults.fidelity_3d
+  EXPECT_EQ(cases[2].fidelity, "paper");   // the case's own key wins
+  std::ofstream(p) << head + c2 + "fidelity='fast'\n";
+  try {
+    read_case_index(p);
+    ADD_FAILURE() << "fidelity 'fast' accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fidelity 'fast'"), std::string::npos) << e.what();
+  }
+  // the shipped index: 2-D results at paper fidelity, 3-D at quick (manuals/validation.md)
+  for (const auto& c : read_case_index(default_case_index()))
+    EXPECT_EQ(c.fidelity, c.dim == Dimension::two_d ? "paper" : "quick") << c.name;
+}
+
 // Every case has its scene (data/validation/make_scenes.py), the scene loads, carries the index's
 // parameters, and its time step passes the DEM's contact-time check at every fidelity.
 TEST(CaseSet, EveryCaseHasAMatchingScene) {

@@ -24,6 +24,7 @@ struct ValidationCase {
   ExpectedRegime expected_regime = ExpectedRegime::moderate;  // by parameters, see the index header
   std::string why;
   std::filesystem::path scene;  // DEM scene: key 'scene', else scenes/<name>.toml, beside the index
+  std::string fidelity;  // the level of the committed results: key 'fidelity', else defaults.fidelity_2d/_3d, else quick
 
   // tan(zeta) - mu_b: the driving excess of a sliding flow (acceleration / (g cos zeta)).
   double driving_excess() const;

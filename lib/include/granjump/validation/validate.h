@@ -54,7 +54,7 @@ struct CaseOutcome {
 struct ValidateOptions {
   std::filesystem::path index;          // empty: default_case_index()
   std::vector<std::string> cases;       // names; empty: all
-  std::string fidelity = "quick";       // paper | medium | quick (dem::apply_fidelity)
+  std::string fidelity = "index";       // paper | medium | quick (dem::apply_fidelity) | index: each case's own
   int threads = 1;
   std::filesystem::path results_dir = "validation-results";
   std::string coefficients;             // set name or TOML file; empty: default_coefficient_set()
@@ -82,5 +82,9 @@ ValidationRun check_results_table(const std::vector<CaseResult>& rows, const std
 
 // Writes results.csv, predictions.csv and validation.json of `run` into dir (atomically).
 void write_validation_outputs(const ValidationRun& run, const std::filesystem::path& dir);
+
+// Writes the figure-4/6/7 equivalents (L/(d F_s) vs F with (4.1); predicted vs measured L; predicted vs
+// measured L/h coloured by mu_b/mu) as PNGs into dir with gnuplot; returns the files written.
+std::vector<std::string> write_validation_plots(const ValidationRun& run, const std::filesystem::path& dir);
 
 }  // namespace granjump
