@@ -20,6 +20,7 @@ struct ValidateCliOptions {
   bool all = false;
   std::string fidelity = "index", results = "validation-results", coefficients, table, index, plot;
   int threads = 1;
+  bool retry_failed = false;
 };
 
 }  // namespace
@@ -37,6 +38,7 @@ void register_validate(CLI::App& app) {
                   "results (index defaults fidelity_2d / fidelity_3d)")
       ->check(CLI::IsMember({"paper", "medium", "quick", "index"}));
   sub->add_option("--threads", opt->threads, "DEM threads per case (default 1)");
+  sub->add_flag("--retry-failed", opt->retry_failed, "re-run cases recorded without a result (status.json)");
   sub->add_option("--results", opt->results, "results directory (default validation-results); resumable");
   sub->add_option("--coefficients", opt->coefficients, "coefficient set name or TOML file for the predictions");
   sub->add_option("--index", opt->index, "case index (default data/validation/index.toml)");
@@ -53,6 +55,7 @@ void register_validate(CLI::App& app) {
       o.cases = opt->cases;
       o.fidelity = opt->fidelity;
       o.threads = opt->threads;
+      o.retry_failed = opt->retry_failed;
       o.results_dir = opt->results;
       o.coefficients = opt->coefficients;
       o.log = [](const std::string& line) { fmt::print(stderr, "validate: {}\n", line); };

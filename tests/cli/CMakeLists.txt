@@ -118,3 +118,9 @@ granjump_cli_test(validate_table_fail 4 "FAIL +3-D L/h spans about 6-15"
   validate --table ${VAL}/facts-3d-too-long.csv)
 granjump_cli_test(validate_needs_cases 2 "name the cases" validate)
 granjump_cli_test(validate_unknown_case 2 "--case 'nope': no such case" validate --case nope --results ${CMAKE_CURRENT_BINARY_DIR}/validate-unknown)
+# The quick 2-D case end to end against its committed reference (issue 6, item 8; about 10 s of CPU).
+add_test(NAME cli.validate_quick_case_end_to_end
+  COMMAND ${VAL}/quick_case.sh ${GJ} ${PROJECT_SOURCE_DIR}/data/validation/results/quick/cases/2d-z24-mb024-H10/result.csv
+          ${CMAKE_CURRENT_BINARY_DIR}/validate-quick-case)
+set_tests_properties(cli.validate_quick_case_end_to_end PROPERTIES TIMEOUT 120
+  ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

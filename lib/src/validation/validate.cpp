@@ -1,6 +1,7 @@
 #include "granjump/validation/validate.h"
 
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -207,6 +208,24 @@ ValidationRun run_validation(const ValidateOptions& o) {
       say(o, fmt::format("{}: result exists, not re-run ({})", vc.name, result_file.string()));
       run.cases.push_back(out);
       continue;
+    }
+    // A recorded failure (no steady jump, no jump measured) at this fidelity is a finished case too: the DEM is
+    // deterministic, so re-running reproduces it; --retry-failed runs it again (e.g. after changing its scene).
+    if (const fs::path status_file = dir / "status.json"; !o.retry_failed && fs::exists(status_file)) {
+      nlohmann::json st;
+      try {
+        std::ifstream in(status_file);
+        st = nlohmann::json::parse(in);
+      } catch (const std::exception&) {
+        st = nlohmann::json::object();
+      }
+      if (st.value("fidelity", std::string()) == fidelity && st.contains("status")) {
+        out.status = st["status"].get<std::string>();
+        say(o, fmt::format("{}: recorded without a result, not re-run (--retry-failed to run it): {}", vc.name,
+                           out.status));
+        run.cases.push_back(out);
+        continue;
+      }
     }
     // Safe point: every case finished so far has its result.csv (or status.json); the rest are re-run on resume.
     if (const int sig = stop_signal_received())

@@ -56,6 +56,7 @@ struct ValidateOptions {
   std::vector<std::string> cases;       // names; empty: all
   std::string fidelity = "index";       // paper | medium | quick (dem::apply_fidelity) | index: each case's own
   int threads = 1;
+  bool retry_failed = false;             // re-run cases recorded without a result (status.json)
   std::filesystem::path results_dir = "validation-results";
   std::string coefficients;             // set name or TOML file; empty: default_coefficient_set()
   std::function<void(const std::string&)> log;  // one line per step (may be empty)
