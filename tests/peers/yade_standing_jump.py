@@ -488,6 +488,7 @@ while not st["done"]:
     O.run(100 * every, True)
     if time.time() - last_print > 30:
         last_print = time.time()
+        flux_f.flush()  # a run stopped early keeps its time series
         print("t = %.2f s, %d grains, outlet %.3f m, jump %.2f m" % (O.time, len(gid_of), st["opening"],
                                                                      st["x_smooth"]), flush=True)
 wall = time.time() - wall0
