@@ -305,13 +305,12 @@ LammpsDeck standing_jump_deck(const Scene& s, const GrainState& g, const LammpsD
       "reservoir gate closed while filling: fix wall/gran xplane NULL x_gate (a full plane; the reservoir grains "
       "are all on its upstream side, as with granjump's closed plate); opened to H after settle_steps",
       fmt::format("refill: granjump inserts, every flux sample, as many grains as left the reservoir (x < gate), at "
-                  "rest, at free slots of a grid over the reservoir above the local pile top, lowest first, in as many "
-                  "rows as it needs; here the same count (pending += grains that left, every sample) is inserted at rest "
-                  "but at most one row per sample ({} slots, i.e. at most {:.0f} grains/s), the row being the lowest "
-                  "slot row 2 r_max above the highest grain centre in the reservoir (not the local column top), at or "
-                  "below fill_height_m, a random subset of its slots (create_atoms subset); no half-slot shift of odd "
-                  "rows; inserted radii uniform in d (1 +- size_spread) as granjump's", capacity,
-                  static_cast<double>(capacity) / t_chunk),
+                  "rest, at free slots of a grid over the reservoir (2.2 r_max apart, up to fill_height_m) above the "
+                  "local pile top, lowest first; here the same count (pending += grains that left, every sample) is "
+                  "inserted at rest on the same grid rows, lowest first, but a row ({} slots) takes grains only when no "
+                  "grain centre in the reservoir is within 2 r_max of it (granjump checks each slot), at a random subset "
+                  "of its slots (create_atoms subset); no half-slot shift of odd rows; radii uniform in d (1 +- "
+                  "size_spread) as granjump's", capacity),
       "outlet removal: fix evaporate removes every grain beyond the outlet (x > chute length) every flux sample, as "
       "granjump does",
       "IDs: LAMMPS id = granjump id + 1 for the initial fill; inserted grains get LAMMPS's next free ids",
@@ -467,13 +466,21 @@ LammpsDeck standing_jump_deck(const Scene& s, const GrainState& g, const LammpsD
   const double fx = frac((r_max + 0.5 * slot) / slot), fn = frac(r_max / slot);
   in += two_d ? fmt::format("lattice         sq {} origin {} {} 0.0\n", num(slot), num(fx), num(fn))
               : fmt::format("lattice         sc {} origin {} 0.5 {}\n", num(slot), num(fx), num(fn));
-  auto band = [&](const std::string& lo, const std::string& hi) {
-    return two_d ? fmt::format("region band block {} {} {} {} {} {} units box", num(r_max), num(r_max + nsx * slot), lo, hi,
-                               num(-0.5 * slot), num(0.5 * slot))
-                 : fmt::format("region band block {} {} 0 {} {} {} units box", num(r_max), num(r_max + nsx * slot),
-                               num(nsy * slot), lo, hi);
-  };
-  in += band("0", num(slot)) + "\n";
+  // per slot row j (centre z_j = r_max + j slot, j < nsz): the lattice points to create at ("slots<j>") and the
+  // band no grain centre of the reservoir may be in for the row to be free ("row<j>": |z - z_j| < 2 r_max, so a
+  // new grain cannot overlap any other)
+  for (int j = 0; j < nsz; ++j) {
+    const double zj = r_max + j * slot;
+    in += two_d ? fmt::format("region          slots{} block {} {} {} {} {} {} units box\n", j, num(r_max),
+                              num(r_max + nsx * slot), num(zj - 0.5 * slot), num(zj + 0.5 * slot), num(-0.5 * slot),
+                              num(0.5 * slot))
+                : fmt::format("region          slots{} block {} {} 0 {} {} {} units box\n", j, num(r_max),
+                              num(r_max + nsx * slot), num(nsy * slot), num(zj - 0.5 * slot), num(zj + 0.5 * slot));
+    in += two_d ? fmt::format("region          row{} block INF {} {} {} INF INF units box\n", j, num(x_gate + r_max),
+                              num(zj - 2 * r_max), num(zj + 2 * r_max))
+                : fmt::format("region          row{} block INF {} INF INF {} {} units box\n", j, num(x_gate + r_max),
+                              num(zj - 2 * r_max), num(zj + 2 * r_max));
+  }
   {
     std::string list;
     for (long k : snap_chunks) list += fmt::format("{} ", k);
@@ -504,21 +511,21 @@ LammpsDeck standing_jump_deck(const Scene& s, const GrainState& g, const LammpsD
   in += fmt::format("run             {} pre no post no\n", every);
   in += "variable        nres equal $(count(all,reservoir))\n";
   in += "variable        pending equal $(v_pending+(v_nres_prev-v_nres+abs(v_nres_prev-v_nres))/2)\n";
-  in += fmt::format("variable        jrow equal $(ceil((bound(all,{}max,reservoir)+{})/{}))\n", normal, num(r_max), num(slot));
-  in += fmt::format("variable        nins equal $((v_jrow>=0)*(v_jrow<={})*(v_pending+{}-abs(v_pending-{}))/2)\n", nsz - 1,
-                    capacity, capacity);
+  // free rows, lowest first, each taking min(pending, its slots) grains at random slots (create_atoms subset)
+  in += "variable        before equal $(atoms)\n";
+  const std::string take = fmt::format("(v_pending+{}-abs(v_pending-{}))/2", capacity, capacity);
+  for (int j = 0; j < nsz; ++j)
+    in += fmt::format("if              \"${{pending}} > 0 && $(count(all,row{})) == 0\" then \"create_atoms {} region "
+                      "slots{} subset $({}) $({}+{}*v_k) units box\" \"variable pending equal $(v_pending-{})\"\n",
+                      j, fresh, j, take, lmp_seed(3) + j, nsz, take);
   {
-    std::string cmds = "\"region band delete\" \"" + band(fmt::format("$({}+v_jrow*{}-{})", num(r_max), num(slot), num(0.5 * slot)),
-                                                          fmt::format("$({}+v_jrow*{}+{})", num(r_max), num(slot), num(0.5 * slot))) + "\"";
-    cmds += fmt::format(" \"create_atoms {} region band subset ${{nins}} $({}+v_k) units box\"", fresh, lmp_seed(3));
-    cmds += fmt::format(" \"group fresh type {}\" \"set group fresh diameter v_dnew\" \"set group fresh density {}\" "
-                        "\"set group fresh type v_tnew\"",
-                        fresh, num(s.grains.rho_p));
+    std::string cmds = fmt::format("\"group fresh type {}\" \"set group fresh diameter v_dnew\" \"set group fresh density "
+                                   "{}\" \"set group fresh type v_tnew\"",
+                                   fresh, num(s.grains.rho_p));
     if (t.types > 1)
       for (int a = 1; a <= t.types; ++a) cmds += fmt::format(" \"group type{} type {}\"", a, a);
-    cmds += " \"group fresh clear\" \"variable pending equal $(v_pending-v_nins)\" \"variable inserted equal "
-            "$(v_inserted+v_nins)\"";
-    in += "if              \"${nins} > 0\" then " + cmds + "\n";
+    cmds += " \"group fresh clear\" \"variable inserted equal $(v_inserted+atoms-v_before)\"";
+    in += "if              \"$(atoms) > ${before}\" then " + cmds + "\n";
   }
   in += "variable        nres_prev equal $(count(all,reservoir))\n";
   in += fmt::format("if              \"${{k}} == ${{snapk}}\" then \"write_dump all custom snap.$(step).txt {} modify sort "

@@ -108,8 +108,14 @@ TEST(LammpsStandingJump, FixedGateDeckCarriesTheScenesNumbers) {
   EXPECT_NEAR(deck.snapshot_times_s[2], deck.end_time_s, 1e-12);
   // refill slots: 2.2 r_max = 2.2 x 0.023 = 0.0506 m apart; 8 across the reservoir, rows j <= 15 (0.8 m)
   EXPECT_NEAR(number(in, R"(lattice         sq (\S+) )"), 0.0506, 1e-15);
-  EXPECT_TRUE(has(in, "(v_jrow<=15)*(v_pending+8-abs(v_pending-8))/2"));
-  EXPECT_TRUE(has(in, "create_atoms 2 region band subset ${nins}"));
+  EXPECT_TRUE(has(in, "region          slots15 block "));
+  EXPECT_FALSE(has(in, "region          slots16 block "));
+  EXPECT_TRUE(has(in, "create_atoms 2 region slots0 subset $((v_pending+8-abs(v_pending-8))/2)"));
+  // row 7 (centre 0.023 + 7 x 0.0506 = 0.3772 m) is free when no reservoir grain centre is within 2 r_max of it
+  EXPECT_NEAR(number(in, R"(region          row7 block INF \S+ (\S+) )"), 0.3772 - 0.046, 1e-12);
+  EXPECT_NEAR(number(in, R"(region          row7 block INF \S+ \S+ (\S+) )"), 0.3772 + 0.046, 1e-12);
+  EXPECT_NEAR(number(in, R"(region          slots7 block (\S+) )"), 0.023, 1e-15);
+  EXPECT_NEAR(number(in, R"(region          slots7 block \S+ (\S+) )"), 0.023 + 8 * 0.0506, 1e-12);
   EXPECT_NEAR(number(in, R"(variable        dnew atom random\((\S+),)"), 0.04 * 0.85, 1e-15);
   EXPECT_NEAR(number(in, R"(variable        dnew atom random\(\S+,(\S+),)"), 0.04 * 1.15, 1e-15);
   // the data file: the initial fill, 2 atom types, the box from 2 d behind the back wall to 20 d past the outlet
