@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <random>
+#include <vector>
 
 using namespace granjump;
 
@@ -64,4 +67,45 @@ TEST(Statistics, ReplicateIntervalIsStudentT) {
   const Interval iv = replicate_interval(e, 2.5, 0.95);
   EXPECT_NEAR(iv.hi - 2.5, 3.182446305284263 * std::sqrt(5.0 / 3.0) / 2.0, 1e-9);
   EXPECT_NEAR(2.5 - iv.lo, iv.hi - 2.5, 1e-12);
+}
+
+TEST(Statistics, SegmentedOrderStatisticsMatchFullSorts) {
+  // Segments of unequal size, some values masked by status, ties, a far outlier (most values in one
+  // bucket), constant data, and an infinite value (the copy-and-select fallback): every wanted rank,
+  // per segment and pooled, equals the full sort of the kept values.
+  std::mt19937_64 g(11);
+  std::lognormal_distribution<double> ln(0.0, 0.5);
+  std::uniform_int_distribution<int> tie(0, 20);
+  for (int kind = 0; kind < 4; ++kind) {
+    const std::vector<std::size_t> off{0, 5000, 5001, 12000, 20000};
+    std::vector<double> x(off.back());
+    std::vector<std::uint8_t> st(x.size(), 0);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[i] = kind == 2 ? 3.25 : (i % 3 == 0 ? tie(g) * 0.5 : ln(g));
+      if (i % 7 == 0) st[i] = 1;
+    }
+    if (kind == 1) x[17] = 1e12;
+    if (kind == 3) x[17] = std::numeric_limits<double>::infinity();
+    std::vector<std::vector<double>> kept(off.size() - 1);
+    std::vector<double> all;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t s = 0; s + 1 < off.size(); ++s)
+      for (std::size_t i = off[s]; i < off[s + 1]; ++i)
+        if (!st[i]) kept[s].push_back(x[i]), all.push_back(x[i]), lo = std::min(lo, x[i]), hi = std::max(hi, x[i]);
+    std::vector<std::vector<std::size_t>> seg_ranks(kept.size());
+    for (std::size_t s = 0; s < kept.size(); ++s)
+      for (double p : {0.001, 0.05, 0.5, 0.95, 0.999}) seg_ranks[s].push_back(quantile_rank(kept[s].size(), p));
+    seg_ranks[1].clear();  // a segment that wants nothing (here: one value, masked or not)
+    const std::vector<std::size_t> pooled{0, 1, quantile_rank(all.size(), 0.5), all.size() - 2, all.size() - 1, 7, 7};
+    const auto got = segmented_order_statistics(x.data(), st.data(), off, seg_ranks, pooled, lo, hi);
+    for (std::size_t s = 0; s < kept.size(); ++s) {
+      std::sort(kept[s].begin(), kept[s].end());
+      ASSERT_EQ(got.segment[s].size(), seg_ranks[s].size());
+      for (std::size_t k = 0; k < seg_ranks[s].size(); ++k)
+        EXPECT_EQ(got.segment[s][k], kept[s][seg_ranks[s][k]]) << "kind " << kind << " segment " << s << " rank " << k;
+    }
+    std::sort(all.begin(), all.end());
+    ASSERT_EQ(got.pooled.size(), pooled.size());
+    for (std::size_t k = 0; k < pooled.size(); ++k) EXPECT_EQ(got.pooled[k], all[pooled[k]]) << "kind " << kind;
+  }
 }
