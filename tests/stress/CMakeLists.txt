@@ -4,7 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 
 granjump_unit_test(stress_test froude_stress_test.cpp balance_stress_test.cpp atomic_file_stress_test.cpp
-  dem_guard_stress_test.cpp)
+  dem_guard_stress_test.cpp interrupt_test.cpp)
 target_link_libraries(stress_test PRIVATE PkgConfig::MPFR)
 
 # The bad-input contract (issue 8, item 4; the table in manuals/user-guide.md, "Errors and exit
@@ -85,3 +85,30 @@ add_test(NAME stress.sweep_interrupted
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_sweep.sh $<TARGET_FILE:granjump_cli>
           ${PROJECT_SOURCE_DIR}/examples/sweep-catching-dam.toml)
 set_tests_properties(stress.sweep_interrupted PROPERTIES ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+
+# The kill tests below check behaviour, not memory, and cost 15-25 s CPU each in Release: the sanitizer
+# build (GRANJUMP_SANITIZE, several times slower DEM) leaves them to the normal build.
+if(NOT GRANJUMP_SANITIZE)
+# Nothing lost for `granjump validate` (issue 8, item 5): runs of a tiny 3-case index (interrupt/index.toml)
+# killed by SIGTERM / SIGINT at five moments leave only complete files, exit 128 + signal with one line, and
+# resume to the same results table (bit-identical rows but wall_time_s) without re-running finished cases.
+# (SIGINT: three of the five moments.)
+foreach(sig TERM INT)
+  set(variant "")
+  if(sig STREQUAL "INT")
+    set(variant short)
+  endif()
+  add_test(NAME stress.validate_killed_sig${sig}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_validate.sh $<TARGET_FILE:granjump_cli>
+            ${CMAKE_CURRENT_SOURCE_DIR}/interrupt/index.toml ${sig} ${variant})
+  set_tests_properties(stress.validate_killed_sig${sig} PROPERTIES LABELS "stress;interrupt"
+    ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endforeach()
+# Interrupted snapshot writes of `granjump simulate` (SIGTERM, SIGKILL): complete snapshot files, no manifest,
+# and `granjump measure` refuses the directory.
+add_test(NAME stress.snapshots_killed
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_snapshots.sh $<TARGET_FILE:granjump_cli>
+          ${CMAKE_CURRENT_SOURCE_DIR}/interrupt/snapshot-scene.toml)
+set_tests_properties(stress.snapshots_killed PROPERTIES LABELS "stress;interrupt"
+  ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endif()

@@ -213,6 +213,16 @@ SnapshotSet read_snapshot_directory(const fs::path& dir) {
   std::sort(files.begin(), files.end());
   if (files.empty())
     throw InputError(fmt::format("--snapshots {}: neither snapshots.toml nor any *.csv file there", dir.string()));
+  // granjump's snapshot writer (dem/snapshot.h) names its files snap_NNNN.csv and writes snapshots.toml last:
+  // such files without the manifest are what an interrupted run leaves, never a complete set.
+  for (const auto& f : files) {
+    const std::string name = f.filename().string();
+    if (name.size() == 13 && name.rfind("snap_", 0) == 0 &&
+        std::all_of(name.begin() + 5, name.begin() + 9, [](char ch) { return ch >= '0' && ch <= '9'; }))
+      throw InputError(fmt::format("--snapshots {}: {} was written by granjump but there is no snapshots.toml, "
+                                   "which is written last: the run that wrote it did not finish (interrupted?); "
+                                   "expected a complete snapshot directory", dir.string(), name));
+  }
   SnapshotSet set;
   set.source = dir.string();
   set.source_kind = "csv directory";
