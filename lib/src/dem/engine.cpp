@@ -113,10 +113,8 @@ class Engine::Impl {
   double energy_cap = 0;
   double energy_avail_last = 0;  // (energy_cap - PE)_+ + M g d at the last check [J], for the per-step bound
   double mass_total = 0, mass_min = 0;
-  // per-step guard data of the drift loop, per thread: largest v^2 (NaN sticks) and its grain; z outside
-  // [-d, z_lost] or not a number
+  // per-step guard data of the drift loop, per thread: largest v^2; a z outside [-d, z_lost], a NaN or inf
   double part_v2[max_threads] = {};
-  std::size_t part_v2_at[max_threads] = {};
   bool part_bad[max_threads] = {};
 
   void derive() {
@@ -631,6 +629,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
   const double dt = cfg.dt_s, h = 0.5 * cfg.dt_s;
   const double half_skin2 = 0.25 * cfg.skin_m * cfg.skin_m;
   const double z_lo = -cfg.grains.d_m, z_hi = cfg.z_lost_m;  // lost-grain bounds [m] (as check_state)
+  const double v2_inf = std::numeric_limits<double>::infinity();
   if (need_rebuild) rebuild<D, PX, FR>();
   if (need_forces) forces<D, PX, FR, BUD>();
   if (!energy_ready) init_energy();
@@ -651,8 +650,9 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
       double* VY = g.vy.data();
       double* VZ = g.vz.data();
       double sdx = 0, sdy = 0, sdz = 0;
-      double v2max = 0;  // guards folded into the loop: largest v^2 (a NaN sticks), z inside [-d, z_lost]
-      std::size_t v2at = lo;
+      // guards folded into the loop, branch-free: largest v^2; bad = a z outside [-d, z_lost] or a v^2 that is
+      // not finite (NaN or inf)
+      double v2max = 0;
       bool bad = false;
       for (std::size_t i = lo; i < hi; ++i) {
         VX[i] += h * fx[i] * inv_m[i];
@@ -672,8 +672,8 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
         }
         double v2 = VX[i] * VX[i] + VZ[i] * VZ[i];
         if constexpr (D == 3) v2 += VY[i] * VY[i];
-        if (v2 > v2max || v2 != v2) v2max = v2, v2at = i;  // once NaN, v2max stays NaN
-        bad |= !(Z[i] >= z_lo && Z[i] <= z_hi);
+        v2max = std::max(v2max, v2);
+        bad |= !(Z[i] >= z_lo) | !(Z[i] <= z_hi) | !(v2 < v2_inf);
         if constexpr (PX) {
           if (X[i] >= cfg.length_x_m) X[i] -= cfg.length_x_m, imgx[i] += 1;
           else if (X[i] < 0) X[i] += cfg.length_x_m, imgx[i] -= 1;
@@ -684,7 +684,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
         }
       }
       part_sum[t][0] = sdx, part_sum[t][1] = sdy, part_sum[t][2] = sdz;
-      part_v2[t] = v2max, part_v2_at[t] = v2at, part_bad[t] = bad;
+      part_v2[t] = v2max, part_bad[t] = bad;
 #pragma omp barrier
       double ax = 0, ay = 0, az = 0;
       for (int u = 0; u < threads; ++u) ax += part_sum[u][0], ay += part_sum[u][1], az += part_sum[u][2];
@@ -706,16 +706,18 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
     ++stats.steps;
     {  // per-step guards: a non-finite velocity or position, a lost grain, one grain's KE beyond the energy bound
       double v2 = 0;
-      std::size_t at = 0;
       bool bad = false;
-      for (int u = 0; u < threads; ++u) {
-        bad |= part_bad[u] || part_v2[u] != part_v2[u];
-        if (part_v2[u] > v2) v2 = part_v2[u], at = part_v2_at[u];
-      }
+      for (int u = 0; u < threads; ++u) bad |= part_bad[u], v2 = std::max(v2, part_v2[u]);
       if (bad) check_state(stats.steps);  // throws, naming the grain
-      if (0.5 * mass_min * v2 > energy_blowup_factor * energy_avail_last)
+      if (0.5 * mass_min * v2 > energy_blowup_factor * energy_avail_last) {
+        std::size_t at = 0;  // the fastest grain (a rare event: a pass to find it)
+        for (std::size_t i = 1; i < n; ++i)
+          if (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i] >
+              g.vx[at] * g.vx[at] + g.vy[at] * g.vy[at] + g.vz[at] * g.vz[at])
+            at = i;
         throw_energy(stats.steps, 0.5 * mass[at] * v2, energy_blowup_factor * energy_avail_last, at,
                      "one grain's kinetic energy");
+      }
     }
     if (n > 0 && !(worst <= half_skin2)) {
       if (!std::isfinite(worst)) check_state(stats.steps);
