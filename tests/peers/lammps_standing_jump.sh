@@ -3,7 +3,7 @@
 # its outlet-gate opening in a flux CSV), export it to LAMMPS replaying that schedule, run the deck with
 # `mpirun -np 2 lmp`, then check it (peers_compare --standing-jump) and measure its snapshot dumps.
 set -euo pipefail
-gj=$1 compare=$2 scene=$3 work=$4
+gj=$(readlink -f "$1") compare=$2 scene=$3 work=$4
 for tool in lmp mpirun; do
   command -v "$tool" >/dev/null || { echo "FAIL: '$tool' not found: install Debian lammps and openmpi-bin (./quickstart does)"; exit 1; }
 done
