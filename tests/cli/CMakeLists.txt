@@ -15,7 +15,7 @@ granjump_cli_test(size_text 0 "required dam height +7\\.71 m" size --case ${EX}/
 granjump_cli_test(size_brief 0 "^required dam height 7\\.710 m" size --case ${EX}/catching-dam.toml --format brief ${REF3})
 granjump_cli_test(size_json_keys 0 "\"required_height_m\": 7\\.71"
   size --case ${EX}/catching-dam.toml --format json ${REF3})
-granjump_cli_test(size_json_provisional 0 "\"status\": \"provisional\""
+granjump_cli_test(size_json_default_calibrated 0 "\"status\": \"calibrated\""
   size --case ${EX}/catching-dam.toml --format json)
 granjump_cli_test(size_flags_only 0 "height behind the jump h2 +0\\.9789 m"
   size --dim 2d --h 0.2 --u 3 --phi 0.5 --slope-deg 24 --d 0.04 --mu-b 0.24 --coefficients ${PROJECT_SOURCE_DIR}/tests/cli/reference-2d.toml)
@@ -42,7 +42,7 @@ set(SWEEP_BAD ${PROJECT_SOURCE_DIR}/tests/unit/uncertainty/data)
 granjump_cli_test(sweep_quantiles 0 "95 % quantile +[0-9.]+ m +CI [0-9.]+ to [0-9.]+ m" sweep ${SWEEP})
 granjump_cli_test(sweep_overflow 0 "overflow probability of a 9 m dam: P\\(required height > 9 m\\) = 0\\.[0-9]+ \\(CI"
   sweep ${SWEEP})
-granjump_cli_test(sweep_sensitivity 0 "u +0\\.[0-9]+ \\[ *0\\.[0-9]+, +0\\.[0-9]+\\]" sweep ${SWEEP} --sensitivity
+granjump_cli_test(sweep_sensitivity 0 "u +[01]\\.[0-9]+ \\[ *[01]\\.[0-9]+, +[01]\\.[0-9]+\\]" sweep ${SWEEP} --sensitivity
   --sensitivity-samples 2048)
 granjump_cli_test(sweep_json 0 "\"required_height_m\": \\{" sweep ${SWEEP} --method lhs --format json)
 granjump_cli_test(sweep_csv 0 "required_height_m,quantile,0\\.95," sweep ${SWEEP} --method mc --format csv)
@@ -124,3 +124,6 @@ add_test(NAME cli.validate_quick_case_end_to_end
           ${CMAKE_CURRENT_BINARY_DIR}/validate-quick-case)
 set_tests_properties(cli.validate_quick_case_end_to_end PROPERTIES TIMEOUT 120
   ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+# The shipped DEM-calibrated sets are what `calibrate` gives on the committed results table.
+add_test(NAME cli.calibration_reproduces_shipped_sets
+  COMMAND ${VAL}/calibration_reproduces.sh ${GJ} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/calibration-reproduces)

@@ -18,7 +18,7 @@ fs::path data_directory() {
   return fs::path(GRANJUMP_INSTALL_DATA_DIR);
 }
 
-std::string default_coefficient_set() { return "provisional"; }
+std::string default_coefficient_set() { return "dem"; }  // DEM-calibrated (manuals/validation.md)
 
 namespace {
 

@@ -337,7 +337,8 @@ std::string SweepResult::text_report() const {
   fmt::format_to(out, "  method {}, {} samples, seed {}, {} thread(s); sampling {:.3f} s, statistics {:.3f} s\n",
                  method_line(*this), samples, settings.sampling.seed, threads, seconds_sampling, seconds_statistics);
   fmt::format_to(out, "  coefficients '{}' ({}, {}): gamma = {:g}, beta = {:g}\n", coefficients.name, spec.dim,
-                 coefficients.provisional ? "provisional" : "calibrated", coefficients.gamma, coefficients.beta);
+                 coefficients.provisional ? "provisional" : "calibrated on granjump's DEM runs", coefficients.gamma,
+                 coefficients.beta);
   fmt::format_to(out, "uncertain inputs ({}):\n", uncertain.size());
   for (const auto& in : uncertain) fmt::format_to(out, "  {:<13} [{}] {}\n", in.key, in.unit, in.text);
   for (const auto& c : spec.correlations) fmt::format_to(out, "  rank correlation ({}, {}) = {:g}\n", c.a, c.b, c.rank);

@@ -53,13 +53,13 @@ std::vector<std::string> write_validation_plots(const ValidationRun& run, const 
   gp += fmt::format("set output {}\n", gnuplot_quoted(tmp[0]));
   gp += "set logscale xy\nset xlabel 'F (eq. 2.2)'\nset ylabel 'L / (d F_s)'\n";
   gp += "set title 'Figure-4 equivalent: L/(d F_s) against F; lines: (4.1) with the sets'' alpha'\n";
-  gp += "set xrange [1.05:*]\nset samples 400\n";
+  gp += "set xrange [1.05:*]\nset samples 400\nset xtics (1.1, 1.2, 1.5, 2, 3, 5, 7, 10, 20)\n";
   gp += fmt::format("plot d u ($1==0?$2:NaN):4 w p pt 7 ps 1.4 lc rgb '#1f77b4' t '2-D cases', "
                     "d u ($1==1?$2:NaN):4 w p pt 9 ps 1.6 lc rgb '#d62728' t '3-D cases', "
                     "{:.6g}/(x-1) w l lw 2 lc rgb '#1f77b4' t '2-D: {} alpha = {:.3g}', "
                     "{:.6g}/(x-1) w l lw 2 dt 2 lc rgb '#d62728' t '3-D: {} alpha = {:.3g}'\n",
                     c2.alpha, c2.name, c2.alpha, c3.alpha, c3.name, c3.alpha);
-  gp += "unset title\nset xrange [*:*]\n";
+  gp += "unset title\nset xrange [*:*]\nset xtics autofreq\n";
   // figure 6: predicted against measured L, (4.1) and (4.3)
   gp += fmt::format("set output {}\n", gnuplot_quoted(tmp[1]));
   gp += "set logscale xy\nset xlabel 'measured L [m]'\nset ylabel 'predicted L [m]'\n";

@@ -37,14 +37,14 @@ SweepSettings settings(SamplingMethod m, std::size_t n) {
   return s;
 }
 
-// The required height `size` gives for the fixed catching-dam case with the provisional set.
+// The required height `size` gives for the fixed catching-dam case with the default set (what sweep uses).
 double size_height(double snow_depth) {
   DesignCase c;
   c.dim = "3d";
   c.h = 1.2, c.u = 14, c.phi = 0.45, c.slope_deg = 30, c.d = 0.04, c.mu_b = 0.35;
   c.snow_depth = snow_depth, c.freeboard = 0.5, c.runup_lambda = 1.5;
   const DesignInput in = resolve_design_input(c);
-  return size_dam(in, load_coefficients("provisional", Dimension::three_d)).out.required_height_m;
+  return size_dam(in, load_coefficients(default_coefficient_set(), Dimension::three_d)).out.required_height_m;
 }
 
 }  // namespace
