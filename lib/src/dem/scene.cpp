@@ -225,6 +225,10 @@ Scene load_scene(const fs::path& file, const std::string& fidelity_override) {
   return s;
 }
 
+bool is_fidelity_level(const std::string& level) {
+  return level == "paper" || level == "medium" || level == "quick";
+}
+
 void apply_fidelity(Scene& s, const std::string& level) {
   s.fidelity = level;
   if (level == "paper") return;

@@ -7,19 +7,10 @@
 
 #include "granjump/core/atomic_file.h"
 #include "granjump/core/errors.h"
+#include "granjump/core/gnuplot.h"
 #include "granjump/uncertainty/sweep.h"
 
 namespace granjump {
-
-namespace {
-
-std::string gp_string(const std::filesystem::path& p) {
-  std::string s = p.string(), out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-}  // namespace
 
 std::vector<std::filesystem::path> write_sweep_plots(const SweepResult& r, const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
@@ -52,12 +43,12 @@ std::vector<std::filesystem::path> write_sweep_plots(const SweepResult& r, const
   std::vector<fs::path> pngs{dir / "required-height-histogram.png", dir / "required-height-exceedance.png"};
   const std::string title = fmt::format("{} {} samples", to_string(r.settings.sampling.method), r.samples);
   std::string gp = "set terminal pngcairo noenhanced size 900,600 font 'Sans,11'\nset grid\n";
-  gp += fmt::format("set output {}\n", gp_string(pngs[0].string() + ".tmp"));
+  gp += fmt::format("set output {}\n", gnuplot_quoted(pngs[0].string() + ".tmp"));
   gp += fmt::format("set title 'Required dam height ({})'\nset xlabel 'required dam height [m]'\n"
                     "set ylabel 'probability density [1/m]'\nset style fill solid 0.6 border -1\nset boxwidth {:.6g}\n"
                     "unset key\nplot {} using 1:2 with boxes lc rgb '#4472c4'\n",
-                    title, w, gp_string(dir / "required-height-histogram.dat"));
-  gp += fmt::format("set output {}\n", gp_string(pngs[1].string() + ".tmp"));
+                    title, w, gnuplot_quoted(dir / "required-height-histogram.dat"));
+  gp += fmt::format("set output {}\n", gnuplot_quoted(pngs[1].string() + ".tmp"));
   gp += fmt::format("set title 'Exceedance of the required dam height ({})'\nset xlabel 'dam height H [m]'\n"
                     "set ylabel 'P(required height > H)'\nset logscale y\nset yrange [*:1]\nset key top right\n",
                     title);
@@ -67,7 +58,7 @@ std::vector<std::filesystem::path> write_sweep_plots(const SweepResult& r, const
                       r.overflow->level_m, r.overflow->probability);
   gp += fmt::format("plot {0} using 1:($3>0?$3:NaN):4 with filledcurves lc rgb '#c6d4ee' title '{1} % interval', "
                     "{0} using 1:($2>0?$2:NaN) with lines lw 2 lc rgb '#203864' title 'estimate'\n",
-                    gp_string(dir / "required-height-exceedance.dat"),
+                    gnuplot_quoted(dir / "required-height-exceedance.dat"),
                     static_cast<int>(std::lround(100 * r.settings.confidence)));
   gp += "unset logscale y\nunset arrow\nunset label\nset yrange [*:*]\n";
   if (r.sensitivity && !r.sensitivity->indices.empty()) {
@@ -79,14 +70,14 @@ std::vector<std::filesystem::path> write_sweep_plots(const SweepResult& r, const
     }
     write_file_atomically(dir / "sobol-indices.dat", so);
     pngs.push_back(dir / "sobol-indices.png");
-    gp += fmt::format("set output {}\n", gp_string(pngs.back().string() + ".tmp"));
+    gp += fmt::format("set output {}\n", gnuplot_quoted(pngs.back().string() + ".tmp"));
     gp += fmt::format("set title 'Sobol indices of the required dam height ({1} base rows)'\nset ylabel 'index'\n"
                       "set xlabel 'uncertain input'\nset yrange [0:*]\nset style data histograms\n"
                       "set style histogram errorbars gap 1 lw 1\nset style fill solid 0.7 border -1\nset boxwidth 0.9 relative\n"
                       "set key top right\n"
                       "plot {0} using 2:3:4:xtic(1) title 'first order S_i' lc rgb '#4472c4', "
                       "{0} using 5:6:7 title 'total ST_i' lc rgb '#ed7d31'\n",
-                      gp_string(dir / "sobol-indices.dat"), r.sensitivity->base_rows);
+                      gnuplot_quoted(dir / "sobol-indices.dat"), r.sensitivity->base_rows);
   }
   gp += "set output\n";
   FILE* pipe = popen("gnuplot 2>&1", "w");

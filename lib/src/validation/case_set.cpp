@@ -8,6 +8,7 @@
 #include "granjump/core/coefficients.h"
 #include "granjump/core/errors.h"
 #include "granjump/core/flow.h"
+#include "granjump/dem/scene.h"
 
 namespace granjump {
 
@@ -99,7 +100,7 @@ std::vector<ValidationCase> read_case_index(const fs::path& file) {
                                                     file.string(), v.name));
     const std::string dflt = t["defaults"][dim == "2d" ? "fidelity_2d" : "fidelity_3d"].value_or(std::string("quick"));
     v.fidelity = (*c)["fidelity"].value_or(dflt);
-    if (v.fidelity != "paper" && v.fidelity != "medium" && v.fidelity != "quick")
+    if (!dem::is_fidelity_level(v.fidelity))
       throw InputError(fmt::format("{}: case '{}': fidelity '{}' (key 'fidelity' or defaults.fidelity_{}): expected "
                                    "paper, medium or quick", file.string(), v.name, v.fidelity, dim));
     const auto scene = (*c)["scene"].value<std::string>();

@@ -132,6 +132,8 @@ Scene load_scene(const std::filesystem::path& file, const std::string& fidelity)
 // Named fidelity levels: "paper" (no change), "medium", "quick" (small enough for CI). Each is a set of
 // reductions listed in manuals/dem.md. Throws InputError for an unknown name.
 void apply_fidelity(Scene& scene, const std::string& level);
+// Whether `level` names one of those levels.
+bool is_fidelity_level(const std::string& level);
 
 // Binary contact time [s] of the stiffest, lightest grain pair (two grains of the smallest radius),
 // with damping: t_c = pi / sqrt(k_n/m_eff - (c_n/(2 m_eff))^2) (linear spring-dashpot).
