@@ -18,7 +18,8 @@ namespace {
 struct ValidateCliOptions {
   std::vector<std::string> cases;
   bool all = false;
-  std::string fidelity = "index", results = "validation-results", coefficients, table, index, plot;
+  std::string fidelity = "index", results = "validation-results", table, index, plot;
+  std::vector<std::string> coefficients;
   int threads = 1;
   bool retry_failed = false;
 };
@@ -40,7 +41,9 @@ void register_validate(CLI::App& app) {
   sub->add_option("--threads", opt->threads, "DEM threads per case (default 1)");
   sub->add_flag("--retry-failed", opt->retry_failed, "re-run cases recorded without a result (status.json)");
   sub->add_option("--results", opt->results, "results directory (default validation-results); resumable");
-  sub->add_option("--coefficients", opt->coefficients, "coefficient set name or TOML file for the predictions");
+  sub->add_option("--coefficients", opt->coefficients,
+                  "coefficient set name (both dimensions), or TOML files (repeatable), each used for the dimension "
+                  "it declares; default: the DEM-calibrated set");
   sub->add_option("--index", opt->index, "case index (default data/validation/index.toml)");
   sub->add_option("--plot", opt->plot, "write the figure-4/6/7 equivalents (PNG, gnuplot) into this directory");
   sub->callback([opt]() {

@@ -117,6 +117,13 @@ granjump_cli_test(validate_table_pass 0 "PASS +3-D L/h spans about 6-15"
 granjump_cli_test(validate_table_fail 4 "FAIL +3-D L/h spans about 6-15"
   validate --table ${VAL}/facts-3d-too-long.csv)
 granjump_cli_test(validate_needs_cases 2 "name the cases" validate)
+granjump_cli_test(validate_table_3d_file 0 "3d [^ ]*reference-3d.toml"
+  validate --table ${VAL}/facts-3d-in-range.csv --coefficients ${CMAKE_CURRENT_SOURCE_DIR}/reference-3d.toml)
+granjump_cli_test(validate_two_3d_files 2 "two files for the same dimension"
+  validate --table ${VAL}/facts-3d-in-range.csv --coefficients ${CMAKE_CURRENT_SOURCE_DIR}/reference-3d.toml
+  --coefficients ${PROJECT_SOURCE_DIR}/data/coefficients/dem-3d.toml)
+granjump_cli_test(validate_name_and_file 2 "cannot be combined"
+  validate --table ${VAL}/facts-3d-in-range.csv --coefficients dem --coefficients ${CMAKE_CURRENT_SOURCE_DIR}/reference-3d.toml)
 granjump_cli_test(validate_unknown_case 2 "--case 'nope': no such case" validate --case nope --results ${CMAKE_CURRENT_BINARY_DIR}/validate-unknown)
 # The quick 2-D case end to end against its committed reference (issue 6, item 8; about 10 s of CPU).
 add_test(NAME cli.validate_quick_case_end_to_end

@@ -33,10 +33,28 @@ double positive_number(const toml::table& t, const std::string& key, const fs::p
 
 }  // namespace
 
+bool names_coefficient_file(const std::string& spec) {
+  return spec.find('/') != std::string::npos || fs::path(spec).extension() == ".toml";
+}
+
+Dimension coefficient_file_dimension(const std::string& file) {
+  if (!fs::exists(file)) throw InputError(fmt::format("--coefficients '{}': no such coefficient file", file));
+  toml::table t;
+  try {
+    t = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: {}", file, e.source().begin.line, e.source().begin.column, e.description()));
+  }
+  const std::string d = t["dim"].value_or(std::string{});
+  if (d == "2d") return Dimension::two_d;
+  if (d == "3d") return Dimension::three_d;
+  throw InputError(fmt::format("{}: key 'dim' is '{}'; expected '2d' or '3d'", file, d));
+}
+
 ScalingCoefficients load_coefficients(const std::string& spec, Dimension dim) {
   if (spec.empty()) throw InputError("--coefficients: empty name; expected a set name or a TOML file");
   fs::path file(spec);
-  const bool looks_like_file = spec.find('/') != std::string::npos || file.extension() == ".toml";
+  const bool looks_like_file = names_coefficient_file(spec);
   if (!looks_like_file) file = data_directory() / "coefficients" / fmt::format("{}-{}.toml", spec, to_string(dim));
   if (!fs::exists(file))
     throw InputError(fmt::format("--coefficients '{}': no such coefficient {} '{}'", spec,

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "granjump/core/atomic_file.h"
 #include "granjump/core/errors.h"
@@ -128,11 +130,29 @@ std::string ValidationRun::to_json() const {
   return j.dump(2) + "\n";
 }
 
-ValidationRun check_results_table(const std::vector<CaseResult>& rows, const std::string& coefficients) {
-  const std::string set = coefficients.empty() ? default_coefficient_set() : coefficients;
+std::pair<ScalingCoefficients, ScalingCoefficients> load_validation_coefficients(const std::vector<std::string>& specs) {
+  std::string set_2d, set_3d;
+  for (const auto& spec : specs) {
+    if (!names_coefficient_file(spec)) {
+      if (specs.size() > 1)
+        throw InputError(fmt::format("--coefficients '{}': a set name applies to both dimensions and cannot be "
+                                     "combined with another --coefficients", spec));
+      set_2d = set_3d = spec;
+      continue;
+    }
+    std::string& slot = coefficient_file_dimension(spec) == Dimension::two_d ? set_2d : set_3d;
+    if (!slot.empty())
+      throw InputError(fmt::format("--coefficients '{}' and '{}': two files for the same dimension", slot, spec));
+    slot = spec;
+  }
+  if (set_2d.empty()) set_2d = default_coefficient_set();
+  if (set_3d.empty()) set_3d = default_coefficient_set();
+  return {load_coefficients(set_2d, Dimension::two_d), load_coefficients(set_3d, Dimension::three_d)};
+}
+
+ValidationRun check_results_table(const std::vector<CaseResult>& rows, const std::vector<std::string>& coefficients) {
   ValidationRun run;
-  run.coefficients_2d = load_coefficients(set, Dimension::two_d);
-  run.coefficients_3d = load_coefficients(set, Dimension::three_d);
+  std::tie(run.coefficients_2d, run.coefficients_3d) = load_validation_coefficients(coefficients);
   for (const auto& r : rows) {
     CaseOutcome c;
     c.name = r.case_name, c.dim = r.dim, c.status = "from table", c.has_result = true, c.result = r;
@@ -179,10 +199,8 @@ ValidationRun run_validation(const ValidateOptions& o) {
   auto level_of = [&o](const ValidationCase& c) { return o.fidelity == "index" ? c.fidelity : o.fidelity; };
   for (const auto& c : chosen) (void)dem::load_scene(c.scene, level_of(c));
 
-  const std::string set = o.coefficients.empty() ? default_coefficient_set() : o.coefficients;
   ValidationRun run;
-  run.coefficients_2d = load_coefficients(set, Dimension::two_d);
-  run.coefficients_3d = load_coefficients(set, Dimension::three_d);
+  std::tie(run.coefficients_2d, run.coefficients_3d) = load_validation_coefficients(o.coefficients);
   std::error_code ec;
   fs::create_directories(o.results_dir / "cases", ec);
   if (ec) throw InputError(fmt::format("--results '{}': cannot create the directory: {}", o.results_dir.string(), ec.message()));

@@ -29,6 +29,12 @@ std::filesystem::path data_directory();
 // Throws InputError naming the file and key on any problem (missing key, gamma != alpha beta, ...).
 ScalingCoefficients load_coefficients(const std::string& spec, Dimension dim);
 
+// True if `spec` names a file (has a '/' or ends in .toml) rather than a set.
+bool names_coefficient_file(const std::string& spec);
+
+// The 'dim' a coefficient file declares; InputError if the file is missing, unreadable or has no valid 'dim'.
+Dimension coefficient_file_dimension(const std::string& file);
+
 // The set `size` and `sweep` use when none is named.
 std::string default_coefficient_set();
 

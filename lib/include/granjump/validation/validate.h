@@ -58,7 +58,7 @@ struct ValidateOptions {
   int threads = 1;
   bool retry_failed = false;             // re-run cases recorded without a result (status.json)
   std::filesystem::path results_dir = "validation-results";
-  std::string coefficients;             // set name or TOML file; empty: default_coefficient_set()
+  std::vector<std::string> coefficients;  // see load_validation_coefficients
   std::function<void(const std::string&)> log;  // one line per step (may be empty)
 };
 
@@ -79,7 +79,12 @@ struct ValidationRun {
 ValidationRun run_validation(const ValidateOptions& options);
 
 // Facts and predictions on an existing results table (no simulation): `granjump validate --table`.
-ValidationRun check_results_table(const std::vector<CaseResult>& rows, const std::string& coefficients);
+ValidationRun check_results_table(const std::vector<CaseResult>& rows, const std::vector<std::string>& coefficients);
+
+// The 2-D and 3-D sets of a validation run from `--coefficients`: none (default_coefficient_set() for both),
+// one set name (both dimensions), or one or two TOML files, each used for the dimension it declares (the
+// other dimension keeps the default set). InputError for a name mixed with files or two files of one dim.
+std::pair<ScalingCoefficients, ScalingCoefficients> load_validation_coefficients(const std::vector<std::string>& specs);
 
 // Writes results.csv, predictions.csv and validation.json of `run` into dir (atomically).
 void write_validation_outputs(const ValidationRun& run, const std::filesystem::path& dir);
