@@ -8,7 +8,7 @@
 # ctest: it takes ~5 min of CPU per case and seed.
 #
 #   tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control]
-#                                  [--seeds SPEC] [--resume] [--table-only] CASE...
+#                                  [--seeds SPEC] [--resume] [--granjump-only] [--table-only] CASE...
 #
 # CASE: a case name of data/validation/index.toml (its scene is data/validation/scenes/CASE.toml).
 # --seeds SPEC: the initial-lattice seeds (init.seed of the scene, as tests/bench/fidelity_table.sh sets
@@ -20,7 +20,9 @@
 #   CASE/seedK/granjump/{simulate.json,flux.csv,snapshots/,measure.json,time.txt}
 #   CASE/seedK/yade/{run.json,flux.csv,snapshots/,measure.json,time.txt,yade.log}
 # and table.md (the tables printed at the end, over every CASE/seed*/ found in DIR). --resume: skip a seed
-# whose two measure.json exist already. --table-only: run nothing, print the tables of what --out holds.
+# whose two measure.json exist already (with --granjump-only: whose granjump measure.json exists).
+# --granjump-only: run granjump only (seeds without a YADE run count in granjump's seed mean, not in the
+# paired comparison). --table-only: run nothing, print the tables of what --out holds.
 # --granjump BIN defaults to $GRANJUMP, else build/app/granjump of the source tree. --fidelity defaults to
 # paper (the scene files are written at paper fidelity; YADE runs the scene file's values, so only paper
 # compares like with like).
@@ -39,6 +41,7 @@ fidelity=paper
 outlet=replay
 table_only=0
 resume=0
+gj_only=0
 seedspec=1
 cases=()
 while (($#)); do
@@ -49,14 +52,15 @@ while (($#)); do
     --outlet) outlet=${2:?--outlet needs replay or control}; shift 2 ;;
     --seeds) seedspec=${2:?--seeds needs N, A-B or a comma list}; shift 2 ;;
     --resume) resume=1; shift ;;
+    --granjump-only) gj_only=1; shift ;;
     --table-only) table_only=1; shift ;;
     -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
-    -*) echo "yade_crosscheck.sh: unknown option '$1' (valid: --out, --granjump, --fidelity, --outlet, --seeds, --resume, --table-only)" >&2; exit 2 ;;
+    -*) echo "yade_crosscheck.sh: unknown option '$1' (valid: --out, --granjump, --fidelity, --outlet, --seeds, --resume, --granjump-only, --table-only)" >&2; exit 2 ;;
     *) cases+=("$1"); shift ;;
   esac
 done
 if ((${#cases[@]} == 0)); then
-  echo "usage: tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control] [--seeds SPEC] [--resume] [--table-only] CASE..." >&2
+  echo "usage: tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control] [--seeds SPEC] [--resume] [--granjump-only] [--table-only] CASE..." >&2
   exit 2
 fi
 seeds=()
@@ -72,7 +76,7 @@ if ((${#seeds[@]} == 0)) || [[ " ${seeds[*]} " == *" 0 "* ]]; then
   exit 2
 fi
 [[ -x $gj ]] || { echo "yade_crosscheck.sh: granjump binary '$gj' not found (build it or give --granjump)" >&2; exit 2; }
-command -v yade >/dev/null || { echo "yade_crosscheck.sh: yade not installed (Debian: apt-get install yade)" >&2; exit 2; }
+((gj_only || table_only)) || command -v yade >/dev/null || { echo "yade_crosscheck.sh: yade not installed (Debian: apt-get install yade)" >&2; exit 2; }
 [[ -x /usr/bin/time ]] || { echo "yade_crosscheck.sh: /usr/bin/time not found (Debian: apt-get install time)" >&2; exit 2; }
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
@@ -84,7 +88,7 @@ for c in "${cases[@]}"; do
   grep -q '^seed = ' "$scene0" || { echo "yade_crosscheck.sh: case '$c': $scene0 has no 'seed = ' line in [init]" >&2; exit 2; }
   for k in "${seeds[@]}"; do
     d=$out/$c/seed$k
-    if ((resume)) && [[ -s $d/granjump/measure.json && -s $d/yade/measure.json ]]; then
+    if ((resume)) && [[ -s $d/granjump/measure.json ]] && { ((gj_only)) || [[ -s $d/yade/measure.json ]]; }; then
       echo "== $c seed $k: done already (--resume)" >&2; continue
     fi
     rm -rf "$d"
@@ -97,14 +101,15 @@ for c in "${cases[@]}"; do
     /usr/bin/time -f "%e %U %S" -o "$d/granjump/time.txt" \
       "$gj" simulate --scene "$scene" --fidelity "$fidelity" --threads 1 --snapshots "$d/granjump/snapshots" \
       --flux-csv "$d/granjump/flux.csv" --no-progress --format json >"$d/granjump/simulate.json"
+    "$gj" measure --snapshots "$d/granjump/snapshots" --format json >"$d/granjump/measure.json" \
+      || echo "yade_crosscheck.sh: $c seed $k: measure of the granjump snapshots failed (exit $?)" >&2
+    ((gj_only)) && continue
     echo "== $c seed $k: YADE (same initial grains, outlet: $outlet)" >&2
     /usr/bin/time -f "%e %U %S" -o "$d/yade/time.txt" \
       yade -n -x "$here/yade_standing_jump.py" "$scene" "$d/yade" --gate-schedule "$d/granjump/flux.csv" \
       --initial "$d/initial.csv" --outlet "$outlet" >"$d/yade/yade.log" 2>&1 || { echo "yade_crosscheck.sh: YADE failed, see $d/yade/yade.log" >&2; exit 1; }
-    for e in granjump yade; do
-      "$gj" measure --snapshots "$d/$e/snapshots" --format json >"$d/$e/measure.json" \
-        || echo "yade_crosscheck.sh: $c seed $k: measure of the $e snapshots failed (exit $?)" >&2
-    done
+    "$gj" measure --snapshots "$d/yade/snapshots" --format json >"$d/yade/measure.json" \
+      || echo "yade_crosscheck.sh: $c seed $k: measure of the YADE snapshots failed (exit $?)" >&2
   done
 done
 
@@ -150,7 +155,7 @@ for c in cases:
                 start = sim["times"]["strict_steady_s"] if sim and sim["times"]["strict_steady_s"] is not None else 0.0
             lo, hi = flux_drift(os.path.join(sd, e, "flux.csv"), start)
             row[e] = {"v": [f(m) for _, f, _ in cols], "drift": (lo, hi), "wall": w, "cpu": u + s}
-        if len(row) == 2:
+        if "granjump" in row:  # a seed whose YADE run is missing counts in granjump's mean only
             data.setdefault(c, {})[k] = row
 print("Per seed (relative differences (YADE − granjump)/granjump; incoming state at each engine's own jump "
       "start; snapshots: 10, 0.3 s apart, from granjump's first strict steady sample):")
@@ -160,9 +165,14 @@ print("|" + "---|" * (len(cols) + 6))
 for c in cases:
     for k, row in sorted(data.get(c, {}).items()):
         for e in ENG:
+            if e not in row:
+                print("| %s | %d | %s | " % (c, k, e) + " | ".join("(not run)" for _ in cols) + " | | | |")
+                continue
             r = row[e]
             print("| %s | %d | %s | " % (c, k, e) + " | ".join("%.4g" % x for x in r["v"]) +
                   " | %.2f–%.2f | %.1f | %.1f |" % (r["drift"] + (r["wall"], r["cpu"])))
+        if "yade" not in row:
+            continue
         g, y = row["granjump"]["v"], row["yade"]["v"]
         print("| %s | %d | YADE vs granjump | " % (c, k) + " | ".join("%+.1f %%" % (100 * (b - a) / a) if a else "n/a"
                                                              for a, b in zip(g, y)) + " | | | |")
@@ -175,29 +185,33 @@ for c in cases:
     rows = data.get(c, {})
     if not rows:
         continue
-    n = len(rows)
     seeds = sorted(rows)
+    ys = [k for k in seeds if "yade" in rows[k]]   # the pairs
+    n = len(ys)
     print()
-    print("%s, seeds %s (n = %d): seed means ± standard error; Δ of means = mean_YADE/mean_granjump − 1 ± "
+    print("%s, seeds %s (granjump: %d, YADE and pairs: %d): seed means ± standard error; Δ of means = mean_YADE/mean_granjump − 1 ± "
           "its standard error (√(SE_g² + SE_Y²)/mean_granjump), p of Welch's t test; paired Δ = mean of the "
           "per-seed (YADE − granjump)/granjump ± SE, p of the paired t test; target on |Δ of means|."
-          % (c, ",".join(map(str, seeds)), n))
+          % (c, ",".join(map(str, seeds)), len(seeds), n))
     print()
     print("| quantity | granjump | YADE | Δ of means | p (Welch) | paired Δ | p (paired) | target | verdict |")
     print("|---|---|---|---|---|---|---|---|---|")
-    summary[c] = {"seeds": seeds}
+    summary[c] = {"seeds_granjump": seeds, "seeds_yade": ys}
+    if n == 0:
+        continue
     for j, (name, _, tgt) in enumerate(cols):
         g = [rows[k]["granjump"]["v"][j] for k in seeds]
-        y = [rows[k]["yade"]["v"][j] for k in seeds]
+        y = [rows[k]["yade"]["v"][j] for k in ys]
+        gp = [rows[k]["granjump"]["v"][j] for k in ys]
         mg, sg = mse(g)
         my, sy = mse(y)
         rel = my / mg - 1
         rel_se = math.sqrt(sg ** 2 + sy ** 2) / abs(mg)
-        pr = [(b - a) / a for a, b in zip(g, y)]
+        pr = [(b - a) / a for a, b in zip(gp, y)]
         mp, sp = mse(pr)
         # p values: nan for one seed, or when the scatter is zero (the t statistic is undefined)
-        pw = stats.ttest_ind(y, g, equal_var=False).pvalue if n > 1 and rel_se > 0 else float("nan")
-        pp = stats.ttest_rel(y, g).pvalue if n > 1 and sp > 0 else float("nan")
+        pw = stats.ttest_ind(y, g, equal_var=False).pvalue if n > 1 and len(g) > 1 and rel_se > 0 else float("nan")
+        pp = stats.ttest_rel(y, gp).pvalue if n > 1 and sp > 0 else float("nan")
         if tgt is None:
             verdict, tg = "", ""
         else:
@@ -218,7 +232,7 @@ with open(os.path.join(out, "per_seed.csv"), "w", newline="") as f:
                 "x_end_m", "jump_x_min_m", "jump_x_max_m", "wall_s", "cpu_s"])
     for c in cases:
         for k, row in sorted(data.get(c, {}).items()):
-            for e in ENG:
+            for e in (x for x in ENG if x in row):
                 r = row[e]
                 w.writerow([c, k, e] + ["%.6g" % x for x in r["v"]] + ["%.4f" % x for x in r["drift"]] +
                            ["%.1f" % r["wall"], "%.1f" % r["cpu"]])
