@@ -191,7 +191,8 @@ for c in cases:
     print()
     print("%s, seeds %s (granjump: %d, YADE and pairs: %d): seed means ± standard error; Δ of means = mean_YADE/mean_granjump − 1 ± "
           "its standard error (√(SE_g² + SE_Y²)/mean_granjump), p of Welch's t test; paired Δ = mean of the "
-          "per-seed (YADE − granjump)/granjump ± SE, p of the paired t test; target on |Δ of means|."
+          "per-seed (YADE − granjump)/granjump ± SE, p of the paired t test; target on |Δ of means|. With one YADE "
+          "run, Δ's ± is granjump's run scatter sd_g √(1 + 1/n_g) and p that of the prediction-interval t test."
           % (c, ",".join(map(str, seeds)), len(seeds), n))
     print()
     print("| quantity | granjump | YADE | Δ of means | p (Welch) | paired Δ | p (paired) | target | verdict |")
@@ -207,10 +208,17 @@ for c in cases:
         my, sy = mse(y)
         rel = my / mg - 1
         rel_se = math.sqrt(sg ** 2 + sy ** 2) / abs(mg)
+        if n == 1 and len(g) > 1:  # one YADE run: its deviation from granjump's mean against granjump's run scatter
+            rel_se = sg * math.sqrt(len(g) + 1) / abs(mg)   # sd_g sqrt(1 + 1/n_g)
         pr = [(b - a) / a for a, b in zip(gp, y)]
         mp, sp = mse(pr)
         # p values: nan for one seed, or when the scatter is zero (the t statistic is undefined)
-        pw = stats.ttest_ind(y, g, equal_var=False).pvalue if n > 1 and len(g) > 1 and rel_se > 0 else float("nan")
+        if n > 1 and len(g) > 1 and rel_se > 0:
+            pw = stats.ttest_ind(y, g, equal_var=False).pvalue
+        elif n == 1 and len(g) > 1 and rel_se > 0:  # prediction-interval t test, n_g - 1 degrees of freedom
+            pw = 2 * stats.t.sf(abs(rel) / rel_se, len(g) - 1)
+        else:
+            pw = float("nan")
         pp = stats.ttest_rel(y, gp).pvalue if n > 1 and sp > 0 else float("nan")
         if tgt is None:
             verdict, tg = "", ""
