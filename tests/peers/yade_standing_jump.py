@@ -42,9 +42,17 @@
 #   - grains past the outlet removed every flux_every_steps steps; the reservoir refilled at those samples
 #     with as many grains as left it, at free top slots above the local top of the pile, lowest first
 #     (granjump's slot grid, its 0.5 m/s falling test, radii d/2 (1 +- size_spread)).
+#   - checked against YADE's Law2_ScGeom_ViscElPhys_Basic (data/validation/results/yade/collision_check.py,
+#     head-on impacts): the normal force is clipped at 0 as granjump's, the Coulomb cap is mu times that
+#     clipped force as granjump's, the dashpot acts on the velocity half a step behind as in granjump's
+#     velocity Verlet (the same algebra as YADE's leapfrog), so at the scenes' dt = 3e-4 s the effective
+#     restitution is the same in both: 0.570 grain-grain, 0.565 grain-wall (e_c = 0.550 at dt -> 0; a
+#     replica of granjump's step gives 0.5701 and 0.5652). YADE's Ip2 solves c_n from en within 0.1 %.
 # What differs: granjump's plates are lines of zero thickness (a grain under a gate touches its lower edge
 # as a point; here the box corner); granjump's tangential spring is projected onto the tangent plane, YADE
-# rotates it with the contact; granjump integrates with velocity Verlet, YADE with leapfrog; the refill's
+# rotates it with the contact; YADE's lever arms (relative velocity at the contact, torques) are the
+# contact point, r - overlap/2, granjump's the radius r (a static estimate of the overlap is 0.1-0.5 % of d
+# under the 0.2 m flow, 2-4 % at the bottom of the reservoir, with k_n = E r = 2e4 N/m); the refill's
 # radii and the rebuilt lattice (without --initial) are other random draws; the replayed outlet gate does
 # not react to this run's jump (the "never lower the gate onto grains" rule of granjump is in the schedule
 # already, for granjump's grains); --outlet control runs granjump's controller instead, but the snapshot
