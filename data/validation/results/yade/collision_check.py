@@ -1,5 +1,8 @@
-# YADE's normal contact law for granjump's 2-D scenes (e = 0.5, classic damping): head-on sphere-sphere and
-# sphere-box impacts at dt = 1e-6 s; prints YADE's c_n as a damping ratio and the measured restitution.
+# YADE's normal contact law against granjump's for the 2-D validation scenes (e = 0.5, classic damping, E = 1e6 Pa,
+# d = 4 cm): head-on sphere-sphere and sphere-box impacts in YADE (ViscElMat with en = e_c, as
+# tests/peers/yade_standing_jump.py sets it), and the same impact with granjump's step (engine.cpp: half kick,
+# drift, forces with the half-step velocity, half kick; force clipped at 0) replicated here in Python.
+#   yade -n -x collision_check.py [DT_S]      (default 1e-6 s; the scenes' dt is 3e-4 s)
 import math, sys, builtins
 E, r, rho, e = 1e6, 0.02, 2500.0, 0.5            # Pa, m, kg/m^3, the scenes' values (d = 4 cm)
 le = math.log(e); beta = -le / math.sqrt(math.pi ** 2 + le * le)   # granjump "classic"
@@ -28,10 +31,21 @@ for kind in ("sphere-sphere", "sphere-box"):
                  InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Box_Sphere_ScGeom()],
                                  [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()]),
                  NewtonIntegrator(damping=0, gravity=(0, 0, 0)), PyRunner(command="chk()", iterPeriod=1)]
-    O.dt = 1e-6
-    O.run(20000, True)
+    O.dt = float(sys.argv[1]) if len(sys.argv) > 1 else 1e-6
+    dt = O.dt
+    O.run(int(0.02 / O.dt), True)
+    # granjump's step on the same impact (relative coordinate: gap 1e-6 m, approach 2 or 1 m/s) [m, m/s]
+    kn_g, me = E * r, meff
+    cn_g = 2 * math.sqrt(me * kn_g) * beta
+    s_, v_ = 1e-6, -2.0 if kind == "sphere-sphere" else -1.0
+    v0 = -v_
+    acc = lambda s_, v_: max(kn_g * (-s_) - cn_g * v_, 0.0) / me if s_ < 0 else 0.0
+    a_ = acc(s_, v_)
+    for _ in range(int(0.02 / dt)):
+        v_ += 0.5 * dt * a_; s_ += dt * v_; a_ = acc(s_, v_); v_ += 0.5 * dt * a_
+    e_gj = v_ / v0
     vrel = O.bodies[a].state.vel[0] - (O.bodies[b].state.vel[0] if kind == "sphere-sphere" else 0.0)
     print("%s: k_n %.4g N/m (E r = %.4g), damping ratio of YADE's c_n %.4f (granjump beta %.4f), "
-          "restitution %.4f (clipped-force e_c %.4f, unclipped %.4f)" % (kind, st["kn"], E * r,
-          st["cn"] / (2 * math.sqrt(meff * st["kn"])), beta, -vrel / 2 if kind == "sphere-sphere" else -vrel, en, e), flush=True)
+          "restitution %.4f (granjump's step %.4f; clipped-force e_c %.4f, unclipped %.4f), dt %g s" % (kind, st["kn"], E * r,
+          st["cn"] / (2 * math.sqrt(meff * st["kn"])), beta, -vrel / 2 if kind == "sphere-sphere" else -vrel, e_gj, en, e, dt), flush=True)
 sys.exit(0)
