@@ -36,6 +36,8 @@ for c in index["case"]:
     H = c["H_over_d"] * d
     E = 1.0e7 if three else 1.0e6
     dt = (3.0e-5 if three else 3.0e-4) * d / 0.04
+    drift_note = ("   # the index's drift_max_over_d: this jump's position fluctuates more (see its 'why')"
+                  if "drift_max_over_d" in c else "")
     width_line = f"width_m = {g(10 * d)}           # periodic width along y: 10 d\n" if three else ""
     text = f"""# Validation case {c['name']} (data/validation/index.toml), written by data/validation/make_scenes.py.
 # Why: {c['why']}
@@ -95,7 +97,7 @@ controller_interval_s = 0.09
 flux_every_steps = 30
 flux_window = 5
 flux_tolerance = 0.15
-drift_max_over_d = 3.0
+drift_max_over_d = {g(c.get('drift_max_over_d', 3.0))}{drift_note}
 drift_window_s = 3.0
 long_window_s = 3.0
 long_tolerance = 0.15

@@ -95,6 +95,14 @@ std::vector<ValidationCase> read_case_index(const fs::path& file) {
     else
       throw InputError(fmt::format("{}: case '{}': key 'expected_regime' = '{}', expected near_critical, moderate or "
                                    "steep", file.string(), v.name, regime));
+    if ((*c)["drift_max_over_d"]) {
+      const auto drift = (*c)["drift_max_over_d"].value<double>();
+      if (!drift || !(*drift >= 1 && *drift <= 20))
+        throw InputError(fmt::format("{}: case '{}': key 'drift_max_over_d' = {}: expected a number 1 .. 20 (jump "
+                                     "drift in d allowed by the strict steady state)", file.string(), v.name,
+                                     drift ? fmt::format("{}", *drift) : std::string("(not a number)")));
+      v.drift_max_over_d = *drift;
+    }
     v.why = (*c)["why"].value_or(std::string{});
     if (v.why.empty()) throw InputError(fmt::format("{}: case '{}': key 'why' is missing (say why the case is there)",
                                                     file.string(), v.name));

@@ -88,6 +88,10 @@ TEST(CaseSet, RejectsCasesOutsideThePapersRanges) {
   bad.replace(bad.find("why='x'\n"), 8, "");
   EXPECT_NE(error(head + bad).find("key 'why' is missing"), std::string::npos);
   EXPECT_NE(error(good).find("key 'format'"), std::string::npos);
+  EXPECT_EQ(error(head + good + "drift_max_over_d = 8.0\n"), "");
+  EXPECT_NE(error(head + good + "drift_max_over_d = 0.5\n").find("'drift_max_over_d' = 0.5: expected a number 1 .. 20"),
+            std::string::npos);
+  EXPECT_NE(error(head + good + "drift_max_over_d = 'x'\n").find("(not a number)"), std::string::npos);
 }
 
 TEST(CaseSet, FidelityOfTheCommittedResultsFromDefaultsOrTheCase) {
@@ -133,6 +137,7 @@ TEST(CaseSet, EveryCaseHasAMatchingScene) {
     EXPECT_DOUBLE_EQ(s.grains.d_m, c.d_m) << c.name;
     EXPECT_NEAR(s.reservoir.gate_opening_m / c.d_m, c.H_over_d, 1e-9) << c.name;
     EXPECT_NEAR(s.chute_length_m / c.d_m, 150, 1e-9) << c.name;
+    EXPECT_DOUBLE_EQ(s.steady.drift_max_over_d, c.drift_max_over_d) << c.name;
     if (c.dim == Dimension::three_d) {
       EXPECT_NEAR(s.width_m / c.d_m, 10, 1e-9) << c.name;
     }

@@ -23,6 +23,7 @@ struct ValidationCase {
   double d_m = 0;         // mean grain diameter [m]
   ExpectedRegime expected_regime = ExpectedRegime::moderate;  // by parameters, see the index header
   std::string why;
+  double drift_max_over_d = 3.0;  // strict steady state: jump drift < this many d over the window (scene default 3)
   std::filesystem::path scene;  // DEM scene: key 'scene', else scenes/<name>.toml, beside the index
   std::string fidelity;  // the level of the committed results: key 'fidelity', else defaults.fidelity_2d/_3d, else quick
 
