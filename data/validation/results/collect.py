@@ -2,7 +2,7 @@
 """Copies a `granjump validate` results directory into data/validation/results/<name>/ for committing:
 the tables, validation.json and each case's result.csv / simulate.json / measure.json / status.json, without
 the particle snapshots and flux histories (size), with absolute paths of the machine that ran it rewritten
-relative to the repository root.  Usage: data/validation/results/collect.py RESULTS_DIR NAME"""
+relative to the repository root (paths inside the results directory become relative to it).  Usage: data/validation/results/collect.py RESULTS_DIR NAME"""
 import os
 import shutil
 import sys
@@ -15,7 +15,7 @@ os.makedirs(os.path.join(dst, "cases"), exist_ok=True)
 
 def copy(a, b):
     with open(a) as f:
-        text = f.read().replace(root + os.sep, "")
+        text = f.read().replace(os.path.abspath(src) + os.sep, "").replace(root + os.sep, "")
     with open(b, "w") as f:
         f.write(text)
 

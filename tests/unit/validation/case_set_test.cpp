@@ -28,7 +28,9 @@ TEST(CaseSet, ShippedIndexSpansThePapersSpace) {
     H.insert(c.H_over_d), d.insert(c.d_m);
     mu_b_min = std::min(mu_b_min, c.mu_b), mu_b_max = std::max(mu_b_max, c.mu_b);
     EXPECT_LE(c.mu_b / c.mu, 1.0) << c.name;
-    EXPECT_GT(c.driving_excess(), 0) << c.name << ": mu_b >= tan(zeta), the flow would stop";
+    // A decelerating flow (mu_b > tan zeta) must still reach the mid-chute jump: it leaves the gate at about
+    // 4 m/s, and u^2 > 2 g cos(zeta) (mu_b - tan zeta) x with x = 75 d = 3 m gives mu_b - tan(zeta) < 0.3.
+    EXPECT_GT(c.driving_excess(), -0.3) << c.name << ": mu_b - tan(zeta) >= 0.3, the flow would stop before the jump";
     EXPECT_EQ(c.expected_regime, regime_by_parameters(c.driving_excess())) << c.name;
     ++regimes[{c.dim, c.expected_regime}];
     mu_b_groups[{c.dim, c.slope_deg, c.mu, c.H_over_d, c.d_m}].insert(c.mu_b);
