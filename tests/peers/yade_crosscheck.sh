@@ -231,8 +231,12 @@ for c in cases:
         summary[c][name] = {"granjump": g, "yade": y, "mean_granjump": mg, "se_granjump": sg, "mean_yade": my,
                             "se_yade": sy, "rel_diff_of_means": rel, "rel_diff_se": rel_se, "p_welch": pw,
                             "paired_rel_diff_mean": mp, "paired_rel_diff_se": sp, "p_paired": pp, "target": tgt}
+def no_nan(v):  # strict JSON: an undefined standard error or p value (one seed) is null
+    if isinstance(v, dict): return {k: no_nan(x) for k, x in v.items()}
+    if isinstance(v, list): return [no_nan(x) for x in v]
+    return None if isinstance(v, float) and v != v else v
 with open(os.path.join(out, "summary.json"), "w") as f:
-    json.dump(summary, f, indent=1, allow_nan=True)
+    json.dump(no_nan(summary), f, indent=1, allow_nan=False)
     f.write("\n")
 with open(os.path.join(out, "per_seed.csv"), "w", newline="") as f:
     w = csv.writer(f)
