@@ -99,11 +99,26 @@ class Engine::Impl {
   EngineStats stats;
   bool budget_on = false;
   Budget bud;
-  double part_overlap[max_threads] = {};
-  double part_diss[max_threads] = {};
-  std::size_t part_contacts[max_threads] = {};
-  std::int64_t part_worst[max_threads] = {};
+  // Per-thread partial results of one step, combined in thread order (so a run depends only on the seed and the
+  // thread count), each on its own cache lines (no false sharing between the threads).
+  struct alignas(64) Part {
+    double max_ov = 0, diss = 0;   // largest overlap [m]; dashpot + slip work [J] (budget)
+    std::int64_t worst_id = -1;    // grain of the largest overlap
+    std::size_t contacts = 0;      // grain-grain contacts
+    double sum[3] = {};            // drift: sums of the displacements since the last rebuild [m]
+    double v2 = 0;                 // drift: largest v^2 [m^2/s^2]
+    double dev = 0;                // drift: largest squared deviation from the mean displacement [m^2]
+    bool bad = false;              // drift: a z outside [-d, z_lost], a NaN or inf
+  };
+  Part part[max_threads];
   std::vector<ContactRecord> records[max_threads];
+  std::vector<int> row_contacts;  // contacts per neighbour-list row at the last force pass (work split)
+  // touched[t][c]: thread t's rows can add to grains of chunk c (grains [8c, 8c + 8), one cache line of a force
+  // buffer); t zeroes and the grain pass sums only those chunks of t's buffers, so no cache line of a buffer
+  // moves between the cores without need. One thread: every chunk.
+  static constexpr int chunk_shift = 3;
+  std::vector<std::uint8_t> touched[max_threads];
+  void mark_touched();
   long error_step = -1;
   std::string error;
   // Energy blow-up guard (check_state): energy_cap = KE + rotational + potential energy [J] of the grains at
@@ -113,9 +128,6 @@ class Engine::Impl {
   double energy_cap = 0;
   double energy_avail_last = 0;  // (energy_cap - PE)_+ + M g d at the last check [J], for the per-step bound
   double mass_total = 0, mass_min = 0;
-  // per-step guard data of the drift loop, per thread: largest v^2; a z outside [-d, z_lost], a NaN or inf
-  double part_v2[max_threads] = {};
-  bool part_bad[max_threads] = {};
 
   void derive() {
     const std::size_t n = g.size();
@@ -144,8 +156,14 @@ class Engine::Impl {
 
   template <int D, bool PX, bool FR> void rebuild();
   template <int D, bool PX, bool FR, bool BUD> void forces(bool kick = false);
-  double part_sum[max_threads][3] = {};
-  double part_max[max_threads] = {};
+  // The pieces of a step, run by every thread t of a parallel region (a barrier between consecutive pieces):
+  template <int D, bool PX, bool FR, bool BUD> void pair_pass(int t);  // grain-grain contacts of t's rows
+  template <int D, bool PX, bool FR, bool BUD> void grain_pass(int t, bool kick);  // sums, walls, gravity, kick
+  template <int D, bool PX> void drift_pass(int t);  // first half kick, drift, guard data, displacement sums
+  template <int D> void deviation_pass(int t);       // largest deviation from the mean displacement
+  template <bool BUD> void finish_forces();          // combine the force passes' partial results (one thread)
+  bool overlap_exceeded() const;                     // the largest overlap of the last force pass > the limit
+  std::size_t grain_lo(int t) const { return g.size() * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); }
   template <int D, bool PX, bool FR, bool BUD> void run(long n);
   void check_state(long step_index);
   double grain_energy(std::size_t i) const;  // 1/2 m v^2 + 1/2 I w^2 + potential_energy(i) of grain i [J]
@@ -291,9 +309,9 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
   };
   const double skin = cfg.skin_m;
   std::vector<std::vector<int>> rows_tmp(threads);
-  std::vector<std::vector<std::size_t>> counts(threads);
   row_start.assign(n + 1, 0);
-  // Pass 1 (parallel over contiguous blocks of i): candidate neighbours j > i within r_i + r_j + skin.
+  // Contiguous blocks of rows i, one per thread: candidate neighbours j > i within r_i + r_j + skin (pass 1),
+  // then (after the offsets) each thread copies its rows into the list and carries their history over.
   std::vector<std::size_t> block(threads + 1);
   for (int t = 0; t <= threads; ++t) block[t] = n * t / threads;
 #pragma omp parallel num_threads(threads)
@@ -337,258 +355,326 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
       std::sort(rows.begin() + static_cast<long>(before), rows.end());
       row_start[i + 1] = rows.size() - before;  // count for now
     }
-  }
-  for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
-  nbr.resize(row_start[n]);
-  for (int t = 0; t < threads; ++t)
-    std::copy(rows_tmp[t].begin(), rows_tmp[t].end(), nbr.begin() + static_cast<long>(row_start[block[t]]));
-  if constexpr (FR) {
-    hx.assign(nbr.size(), 0.0), hz.assign(nbr.size(), 0.0);
-    if constexpr (D == 3) hy.assign(nbr.size(), 0.0);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-        const long a = old_of.empty() ? static_cast<long>(i) : old_of[i];
-        const long b = old_of.empty() ? nbr[k] : old_of[nbr[k]];
-        double h0, h1, h2;
-        old_hist(a, b, h0, h1, h2);
-        hx[k] = h0, hz[k] = h2;
-        if constexpr (D == 3) hy[k] = h1;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
+      nbr.resize(row_start[n]);
+      if constexpr (FR) {
+        hx.resize(nbr.size()), hz.resize(nbr.size());
+        if constexpr (D == 3) hy.resize(nbr.size());
       }
+    }  // implicit barrier
+    std::copy(rows.begin(), rows.end(), nbr.begin() + static_cast<long>(row_start[block[t]]));
+    if constexpr (FR)
+      for (std::size_t i = block[t]; i < block[t + 1]; ++i)
+        for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+          const long a = old_of.empty() ? static_cast<long>(i) : old_of[i];
+          const long b = old_of.empty() ? nbr[k] : old_of[nbr[k]];
+          double h0, h1, h2;
+          old_hist(a, b, h0, h1, h2);
+          hx[k] = h0, hz[k] = h2;
+          if constexpr (D == 3) hy[k] = h1;
+        }
   }
-  old_of.clear();
-  // split rows among threads with equal pair counts
+  // Split the rows among the threads with equal work: a list entry costs 1, a contact (at the last force pass,
+  // the same grain index) 3 more. Only the split depends on it, so a run still depends only on the seed and the
+  // thread count; with one thread there is nothing to split.
   row_split.assign(threads + 1, n);
   row_split[0] = 0;
-  {
+  if (threads > 1) {
+    std::vector<int> nc(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const long o = old_of.empty() ? static_cast<long>(i) : old_of[i];
+      if (o >= 0 && static_cast<std::size_t>(o) < row_contacts.size()) nc[i] = row_contacts[o];
+    }
+    std::vector<std::size_t> cum(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) cum[i + 1] = cum[i] + (row_start[i + 1] - row_start[i]) + 3 * static_cast<std::size_t>(nc[i]);
     std::size_t i = 0;
     for (int t = 1; t < threads; ++t) {
-      const std::size_t target = nbr.size() * t / threads;
-      while (i < n && row_start[i] < target) ++i;
+      const std::size_t target = cum[n] * t / threads;
+      while (i < n && cum[i] < target) ++i;
       row_split[t] = i;
     }
   }
+  row_contacts.assign(n, 0);
+  mark_touched();
+  old_of.clear();
   ++stats.rebuilds;
   need_rebuild = false;
 }
 
+void Engine::Impl::mark_touched() {
+  const std::size_t n = g.size(), nchunk = (n >> chunk_shift) + 1;
+  for (int t = 0; t < threads; ++t) {
+    auto& m = touched[t];
+    m.assign(nchunk, threads == 1 ? 1 : 0);
+    if (threads == 1) continue;
+    for (std::size_t i = row_split[t]; i < row_split[t + 1]; ++i) {
+      if (row_start[i + 1] == row_start[i]) continue;
+      m[i >> chunk_shift] = 1;
+      for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) m[static_cast<std::size_t>(nbr[k]) >> chunk_shift] = 1;
+    }
+  }
+}
+
 // ---- forces -----------------------------------------------------------------------------------------
-template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces(bool kick) {
-  const double hdt = 0.5 * cfg.dt_s;
-  const std::size_t n = g.size();
+// Grain-grain contacts of thread t's rows into t's own force buffers (each pair once; forces on both grains).
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int t) {
   const double Lx = cfg.length_x_m, Ly = cfg.width_y_m;
   const double dt = cfg.dt_s;
   const bool fixed_k = cfg.grains.kn_n_m > 0;
   const double kn_fixed = cfg.grains.kn_n_m, E = cfg.grains.E_pa;
-  const double ktk = cfg.grains.kt_over_kn, mu = cfg.grains.mu, mu_b = cfg.mu_b, mu_w = cfg.mu_w;
+  const double ktk = cfg.grains.kt_over_kn, mu = cfg.grains.mu;
   const double bf = beta_fac;
-  const int T = threads;
-  const std::size_t np = plates.size();
-#pragma omp parallel num_threads(T)
-  {
-    const int t = omp_get_thread_num();
-    auto& B = buf[t];
-    double* bfx = B[0].data();
-    double* bfy = B[1].data();
-    double* bfz = B[2].data();
-    double* btx = B[3].data();
-    double* bty = B[4].data();
-    double* btz = B[5].data();
-    std::fill(B[0].begin(), B[0].end(), 0.0);
-    std::fill(B[2].begin(), B[2].end(), 0.0);
-    std::fill(B[4].begin(), B[4].end(), 0.0);
-    if constexpr (D == 3) {
-      std::fill(B[1].begin(), B[1].end(), 0.0);
-      std::fill(B[3].begin(), B[3].end(), 0.0);
-      std::fill(B[5].begin(), B[5].end(), 0.0);
+  auto& B = buf[t];
+  double* bfx = B[0].data();
+  double* bfy = B[1].data();
+  double* bfz = B[2].data();
+  double* btx = B[3].data();
+  double* bty = B[4].data();
+  double* btz = B[5].data();
+  {  // zero the chunks this thread's rows touch
+    const std::size_t n = g.size();
+    const auto& m = touched[t];
+    for (std::size_t c = 0; c < m.size(); ++c) {
+      if (!m[c]) continue;
+      const std::size_t a = c << chunk_shift, b = std::min(n, a + (std::size_t{1} << chunk_shift));
+      for (std::size_t i = a; i < b; ++i) {
+        bfx[i] = 0, bfz[i] = 0, bty[i] = 0;
+        if constexpr (D == 3) bfy[i] = 0, btx[i] = 0, btz[i] = 0;
+      }
     }
-    double max_ov = 0, diss = 0;
-    std::int64_t worst_id = -1;
-    if constexpr (BUD) records[t].clear();
-    std::size_t ncontact = 0;
-    const double* X = g.x.data();
-    const double* Y = g.y.data();
-    const double* Z = g.z.data();
-    const double* VX = g.vx.data();
-    const double* VY = g.vy.data();
-    const double* VZ = g.vz.data();
-    const double* WX = g.wx.data();
-    const double* WY = g.wy.data();
-    const double* WZ = g.wz.data();
-    const double* R = g.r.data();
-    auto pos = [&](std::size_t i) {
-      if constexpr (D == 2) return V<2>{X[i], Z[i]};
-      else return V<3>{X[i], Y[i], Z[i]};
-    };
-    auto vel = [&](std::size_t i) {
-      if constexpr (D == 2) return V<2>{VX[i], VZ[i]};
-      else return V<3>{VX[i], VY[i], VZ[i]};
-    };
-    auto omg = [&](std::size_t i) {
-      if constexpr (D == 2) return W2{WY[i]};
-      else return V<3>{WX[i], WY[i], WZ[i]};
-    };
-    auto add_f = [&](std::size_t i, V<D> f) {
-      bfx[i] += f.x, bfz[i] += f.z;
-      if constexpr (D == 3) bfy[i] += f.y;
-    };
-    auto add_t = [&](std::size_t i, W<D> w) {
-      if constexpr (D == 2) bty[i] += w.y;
-      else btx[i] += w.x, bty[i] += w.y, btz[i] += w.z;
-    };
-    // grain-grain contacts, rows of this thread (each pair once; forces on both grains)
-    for (std::size_t i = row_split[t]; i < row_split[t + 1]; ++i) {
-      const V<D> pi_ = pos(i);
-      const double ri = R[i];
-      for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-        const std::size_t j = static_cast<std::size_t>(nbr[k]);
-        V<D> d = pi_ - pos(j);
-        if constexpr (PX) {
-          if (d.x > 0.5 * Lx) d.x -= Lx;
-          else if (d.x < -0.5 * Lx) d.x += Lx;
-        }
-        if constexpr (D == 3) {
-          if (d.y > 0.5 * Ly) d.y -= Ly;
-          else if (d.y < -0.5 * Ly) d.y += Ly;
-        }
-        const double rs = ri + R[j];
-        const double r2 = dot(d, d);
-        if (r2 >= rs * rs) {
-          if constexpr (FR) {
-            hx[k] = 0, hz[k] = 0;
-            if constexpr (D == 3) hy[k] = 0;
-          }
-          continue;
-        }
-        ++ncontact;
-        const double dist = std::sqrt(r2);
-        const double delta = rs - dist;  // overlap [m]
-        if (delta > max_ov) max_ov = delta, worst_id = g.id[i];
-        const V<D> nrm = (1.0 / dist) * d;  // from j to i
-        const double meff = 1.0 / (inv_m[i] + inv_m[j]);
-        const double kn = fixed_k ? kn_fixed : 2.0 * E * ri * R[j] / rs;  // series k_n (sec. 2.1)
-        const double cn = 2.0 * std::sqrt(meff * kn) * bf;                 // dashpot from e
-        const V<D> vrel = vel(i) - vel(j);
-        const double vn = dot(vrel, nrm);
-        double fn = kn * delta - cn * vn;  // [N], repulsive positive
-        if (fn < 0) fn = 0;                 // no attractive normal force
-        if constexpr (BUD) diss += (fn > 0 ? cn * vn * vn : kn * delta * vn) * dt;  // dashpot work
-        V<D> F = fn * nrm;
+  }
+  double max_ov = 0, diss = 0;
+  std::int64_t worst_id = -1;
+  if constexpr (BUD) records[t].clear();
+  std::size_t ncontact = 0;
+  const double* X = g.x.data();
+  const double* Y = g.y.data();
+  const double* Z = g.z.data();
+  const double* VX = g.vx.data();
+  const double* VY = g.vy.data();
+  const double* VZ = g.vz.data();
+  const double* WX = g.wx.data();
+  const double* WY = g.wy.data();
+  const double* WZ = g.wz.data();
+  const double* R = g.r.data();
+  int* row_nc = row_contacts.data();
+  auto pos = [&](std::size_t i) {
+    if constexpr (D == 2) return V<2>{X[i], Z[i]};
+    else return V<3>{X[i], Y[i], Z[i]};
+  };
+  auto vel = [&](std::size_t i) {
+    if constexpr (D == 2) return V<2>{VX[i], VZ[i]};
+    else return V<3>{VX[i], VY[i], VZ[i]};
+  };
+  auto omg = [&](std::size_t i) {
+    if constexpr (D == 2) return W2{WY[i]};
+    else return V<3>{WX[i], WY[i], WZ[i]};
+  };
+  auto add_f = [&](std::size_t i, V<D> f) {
+    bfx[i] += f.x, bfz[i] += f.z;
+    if constexpr (D == 3) bfy[i] += f.y;
+  };
+  auto add_t = [&](std::size_t i, W<D> w) {
+    if constexpr (D == 2) bty[i] += w.y;
+    else btx[i] += w.x, bty[i] += w.y, btz[i] += w.z;
+  };
+  for (std::size_t i = row_split[t]; i < row_split[t + 1]; ++i) {
+    const V<D> pi_ = pos(i);
+    const double ri = R[i];
+    const std::size_t nc_before = ncontact;
+    for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+      const std::size_t j = static_cast<std::size_t>(nbr[k]);
+      V<D> d = pi_ - pos(j);
+      if constexpr (PX) {
+        if (d.x > 0.5 * Lx) d.x -= Lx;
+        else if (d.x < -0.5 * Lx) d.x += Lx;
+      }
+      if constexpr (D == 3) {
+        if (d.y > 0.5 * Ly) d.y -= Ly;
+        else if (d.y < -0.5 * Ly) d.y += Ly;
+      }
+      const double rs = ri + R[j];
+      const double r2 = dot(d, d);
+      if (r2 >= rs * rs) {
         if constexpr (FR) {
-          const V<D> vt0 = vrel - vn * nrm;
-          const V<D> vt = vt0 - cross(ri * omg(i) + R[j] * omg(j), nrm);
-          V<D> xi;
-          if constexpr (D == 2) xi = V<2>{hx[k], hz[k]};
-          else xi = V<3>{hx[k], hy[k], hz[k]};
-          xi = xi + dt * vt;
-          xi = xi - dot(xi, nrm) * nrm;  // keep the spring in the tangent plane
-          const double kt = ktk * kn;
-          V<D> Ft = (-kt) * xi;
-          const double ft2 = dot(Ft, Ft), cap = mu * fn;
-          if (ft2 > cap * cap) {
-            const double ft = std::sqrt(ft2);
-            if constexpr (BUD) diss += cap * (std::sqrt(dot(xi, xi)) - cap / kt);  // Coulomb slip work
-            Ft = (cap / ft) * Ft;  // Coulomb cap mu |F_n|
-            xi = (-1.0 / kt) * Ft;
-          }
-          hx[k] = xi.x, hz[k] = xi.z;
-          if constexpr (D == 3) hy[k] = xi.y;
-          if constexpr (BUD) records[t].push_back({g.id[i], g.id[j], fn, std::sqrt(dot(Ft, Ft)), mu});
-          F = F + Ft;
-          const W<D> tq = cross_nf(nrm, Ft);
-          add_t(i, (-ri) * tq);
-          add_t(j, (-R[j]) * tq);
+          hx[k] = 0, hz[k] = 0;
+          if constexpr (D == 3) hy[k] = 0;
         }
-        add_f(i, F);
-        add_f(j, (-1.0) * F);
+        continue;
       }
-    }
-#pragma omp barrier
-    // reduction in thread order, then walls and gravity (per grain: deterministic)
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-      for (int u = 0; u < T; ++u) {
-        sx += buf[u][0][i], sz += buf[u][2][i], qy += buf[u][4][i];
-        if constexpr (D == 3) sy += buf[u][1][i], qx += buf[u][3][i], qz += buf[u][5][i];
-      }
-      const double m = mass[i], ri = R[i];
-      sx += m * gx, sz += m * gz;  // gravity in the chute frame
-      auto wall = [&](V<D> nrm, double delta, double kn, double mu_wall, double& h0, double& h1, double& h2,
-                      std::int64_t wall_id) {
-        // grain-wall contact: same normal law, the grain's own mass as effective mass
-        const double cn = 2.0 * std::sqrt(m * kn) * bf;
-        const V<D> vrel = vel(i);
-        const double vn = dot(vrel, nrm);
-        double fn = kn * delta - cn * vn;
-        if (fn < 0) fn = 0;
-        if constexpr (BUD) diss += (fn > 0 ? cn * vn * vn : kn * delta * vn) * dt;
-        V<D> F = fn * nrm;
-        const V<D> vt = vrel - vn * nrm - cross(ri * omg(i), nrm);
+      ++ncontact;
+      const double dist = std::sqrt(r2);
+      const double delta = rs - dist;  // overlap [m]
+      if (delta > max_ov) max_ov = delta, worst_id = g.id[i];
+      const V<D> nrm = (1.0 / dist) * d;  // from j to i
+      const double meff = 1.0 / (inv_m[i] + inv_m[j]);
+      const double kn = fixed_k ? kn_fixed : 2.0 * E * ri * R[j] / rs;  // series k_n (sec. 2.1)
+      const double cn = 2.0 * std::sqrt(meff * kn) * bf;                 // dashpot from e
+      const V<D> vrel = vel(i) - vel(j);
+      const double vn = dot(vrel, nrm);
+      double fn = kn * delta - cn * vn;  // [N], repulsive positive
+      if (fn < 0) fn = 0;                 // no attractive normal force
+      if constexpr (BUD) diss += (fn > 0 ? cn * vn * vn : kn * delta * vn) * dt;  // dashpot work
+      V<D> F = fn * nrm;
+      if constexpr (FR) {
+        const V<D> vt0 = vrel - vn * nrm;
+        const V<D> vt = vt0 - cross(ri * omg(i) + R[j] * omg(j), nrm);
         V<D> xi;
-        if constexpr (D == 2) xi = V<2>{h0, h2};
-        else xi = V<3>{h0, h1, h2};
+        if constexpr (D == 2) xi = V<2>{hx[k], hz[k]};
+        else xi = V<3>{hx[k], hy[k], hz[k]};
         xi = xi + dt * vt;
-        xi = xi - dot(xi, nrm) * nrm;
+        xi = xi - dot(xi, nrm) * nrm;  // keep the spring in the tangent plane
         const double kt = ktk * kn;
         V<D> Ft = (-kt) * xi;
-        const double ft2 = dot(Ft, Ft), cap = mu_wall * fn;
+        const double ft2 = dot(Ft, Ft), cap = mu * fn;
         if (ft2 > cap * cap) {
           const double ft = std::sqrt(ft2);
           if constexpr (BUD) diss += cap * (std::sqrt(dot(xi, xi)) - cap / kt);  // Coulomb slip work
-          Ft = (ft > 0 ? cap / ft : 0.0) * Ft;
+          Ft = (cap / ft) * Ft;  // Coulomb cap mu |F_n|
           xi = (-1.0 / kt) * Ft;
         }
-        h0 = xi.x, h2 = xi.z;
-        if constexpr (D == 3) h1 = xi.y;
-        if constexpr (BUD) records[t].push_back({g.id[i], wall_id, fn, std::sqrt(dot(Ft, Ft)), mu_wall});
+        hx[k] = xi.x, hz[k] = xi.z;
+        if constexpr (D == 3) hy[k] = xi.y;
+        if constexpr (BUD) records[t].push_back({g.id[i], g.id[j], fn, std::sqrt(dot(Ft, Ft)), mu});
         F = F + Ft;
-        const W<D> tq = (-ri) * cross_nf(nrm, Ft);
-        sx += F.x, sz += F.z;
-        if constexpr (D == 3) sy += F.y, qx += tq.x, qy += tq.y, qz += tq.z;
-        else qy += tq.y;
-      };
-      const double kw = fixed_k ? kn_fixed : E * ri;  // wall = a grain of the same radius in series (E d_i/2)
-      if (cfg.base && Z[i] < ri) {
-        V<D> nb;
-        nb.z = 1.0;
-        if (ri - Z[i] > max_ov) max_ov = ri - Z[i], worst_id = g.id[i];
-        wall(nb, ri - Z[i], kw, mu_b, bhx[i], bhy[i], bhz[i], -1);
-      } else {
-        bhx[i] = bhy[i] = bhz[i] = 0;
+        const W<D> tq = cross_nf(nrm, Ft);
+        add_t(i, (-ri) * tq);
+        add_t(j, (-R[j]) * tq);
       }
-      for (std::size_t p = 0; p < np; ++p) {
-        const double px = plates[p].x_m, pz = std::max(Z[i], plates[p].z_low_m);
-        const double ddx = X[i] - px, ddz = Z[i] - pz;
-        const double r2 = ddx * ddx + ddz * ddz;
-        if (r2 >= ri * ri || r2 == 0) {
-          phx[p][i] = phy[p][i] = phz[p][i] = 0;
-          continue;
-        }
-        const double dist = std::sqrt(r2);
-        V<D> nw;
-        nw.x = ddx / dist, nw.z = ddz / dist;
-        if (ri - dist > max_ov) max_ov = ri - dist, worst_id = g.id[i];
-        wall(nw, ri - dist, kw, mu_w, phx[p][i], phy[p][i], phz[p][i], -2 - static_cast<std::int64_t>(p));
-      }
-      fx[i] = sx, fz[i] = sz, ty[i] = qy;
-      if constexpr (D == 3) fy[i] = sy, tx[i] = qx, tz[i] = qz;
-      if (kick) {  // second half kick of velocity Verlet
-        g.vx[i] += hdt * sx * inv_m[i], g.vz[i] += hdt * sz * inv_m[i], g.wy[i] += hdt * qy * inv_I[i];
-        if constexpr (D == 3) g.vy[i] += hdt * sy * inv_m[i], g.wx[i] += hdt * qx * inv_I[i], g.wz[i] += hdt * qz * inv_I[i];
-      }
+      add_f(i, F);
+      add_f(j, (-1.0) * F);
     }
-    part_overlap[t] = max_ov;
-    part_worst[t] = worst_id;
-    part_diss[t] = diss;
-    part_contacts[t] = ncontact;
+    row_nc[i] = static_cast<int>(ncontact - nc_before);
   }
+  Part& P = part[t];
+  P.max_ov = max_ov, P.worst_id = worst_id, P.diss = diss, P.contacts = ncontact;
+}
+
+// Grains of thread t's block (after every pair_pass): the buffers summed in thread order, then walls and
+// gravity (per grain: deterministic), and with `kick` the second half kick of velocity Verlet.
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int t, bool kick) {
+  const double hdt = 0.5 * cfg.dt_s;
+  const double dt = cfg.dt_s;
+  const bool fixed_k = cfg.grains.kn_n_m > 0;
+  const double kn_fixed = cfg.grains.kn_n_m, E = cfg.grains.E_pa;
+  const double ktk = cfg.grains.kt_over_kn, mu_b = cfg.mu_b, mu_w = cfg.mu_w;
+  const double bf = beta_fac;
+  const int T = threads;
+  const std::size_t np = plates.size();
+  Part& P = part[t];
+  double max_ov = P.max_ov, diss = P.diss;  // continued from this thread's pair pass
+  std::int64_t worst_id = P.worst_id;
+  const double* X = g.x.data();
+  const double* Z = g.z.data();
+  const double* VX = g.vx.data();
+  const double* VY = g.vy.data();
+  const double* VZ = g.vz.data();
+  const double* WX = g.wx.data();
+  const double* WY = g.wy.data();
+  const double* WZ = g.wz.data();
+  const double* R = g.r.data();
+  auto vel = [&](std::size_t i) {
+    if constexpr (D == 2) return V<2>{VX[i], VZ[i]};
+    else return V<3>{VX[i], VY[i], VZ[i]};
+  };
+  auto omg = [&](std::size_t i) {
+    if constexpr (D == 2) return W2{WY[i]};
+    else return V<3>{WX[i], WY[i], WZ[i]};
+  };
+  const std::size_t lo = grain_lo(t), hi = grain_lo(t + 1);
+  for (std::size_t i = lo; i < hi; ++i) {
+    double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
+    for (int u = 0; u < T; ++u) {
+      if (!touched[u][i >> chunk_shift]) continue;  // u's rows never add to this grain: its buffer holds 0
+      sx += buf[u][0][i], sz += buf[u][2][i], qy += buf[u][4][i];
+      if constexpr (D == 3) sy += buf[u][1][i], qx += buf[u][3][i], qz += buf[u][5][i];
+    }
+    const double m = mass[i], ri = R[i];
+    sx += m * gx, sz += m * gz;  // gravity in the chute frame
+    auto wall = [&](V<D> nrm, double delta, double kn, double mu_wall, double& h0, double& h1, double& h2,
+                    std::int64_t wall_id) {
+      // grain-wall contact: same normal law, the grain's own mass as effective mass
+      const double cn = 2.0 * std::sqrt(m * kn) * bf;
+      const V<D> vrel = vel(i);
+      const double vn = dot(vrel, nrm);
+      double fn = kn * delta - cn * vn;
+      if (fn < 0) fn = 0;
+      if constexpr (BUD) diss += (fn > 0 ? cn * vn * vn : kn * delta * vn) * dt;
+      V<D> F = fn * nrm;
+      const V<D> vt = vrel - vn * nrm - cross(ri * omg(i), nrm);
+      V<D> xi;
+      if constexpr (D == 2) xi = V<2>{h0, h2};
+      else xi = V<3>{h0, h1, h2};
+      xi = xi + dt * vt;
+      xi = xi - dot(xi, nrm) * nrm;
+      const double kt = ktk * kn;
+      V<D> Ft = (-kt) * xi;
+      const double ft2 = dot(Ft, Ft), cap = mu_wall * fn;
+      if (ft2 > cap * cap) {
+        const double ft = std::sqrt(ft2);
+        if constexpr (BUD) diss += cap * (std::sqrt(dot(xi, xi)) - cap / kt);  // Coulomb slip work
+        Ft = (ft > 0 ? cap / ft : 0.0) * Ft;
+        xi = (-1.0 / kt) * Ft;
+      }
+      h0 = xi.x, h2 = xi.z;
+      if constexpr (D == 3) h1 = xi.y;
+      if constexpr (BUD) records[t].push_back({g.id[i], wall_id, fn, std::sqrt(dot(Ft, Ft)), mu_wall});
+      F = F + Ft;
+      const W<D> tq = (-ri) * cross_nf(nrm, Ft);
+      sx += F.x, sz += F.z;
+      if constexpr (D == 3) sy += F.y, qx += tq.x, qy += tq.y, qz += tq.z;
+      else qy += tq.y;
+    };
+    const double kw = fixed_k ? kn_fixed : E * ri;  // wall = a grain of the same radius in series (E d_i/2)
+    if (cfg.base && Z[i] < ri) {
+      V<D> nb;
+      nb.z = 1.0;
+      if (ri - Z[i] > max_ov) max_ov = ri - Z[i], worst_id = g.id[i];
+      wall(nb, ri - Z[i], kw, mu_b, bhx[i], bhy[i], bhz[i], -1);
+    } else {
+      bhx[i] = bhy[i] = bhz[i] = 0;
+    }
+    for (std::size_t p = 0; p < np; ++p) {
+      const double px = plates[p].x_m, pz = std::max(Z[i], plates[p].z_low_m);
+      const double ddx = X[i] - px, ddz = Z[i] - pz;
+      const double r2 = ddx * ddx + ddz * ddz;
+      if (r2 >= ri * ri || r2 == 0) {
+        phx[p][i] = phy[p][i] = phz[p][i] = 0;
+        continue;
+      }
+      const double dist = std::sqrt(r2);
+      V<D> nw;
+      nw.x = ddx / dist, nw.z = ddz / dist;
+      if (ri - dist > max_ov) max_ov = ri - dist, worst_id = g.id[i];
+      wall(nw, ri - dist, kw, mu_w, phx[p][i], phy[p][i], phz[p][i], -2 - static_cast<std::int64_t>(p));
+    }
+    fx[i] = sx, fz[i] = sz, ty[i] = qy;
+    if constexpr (D == 3) fy[i] = sy, tx[i] = qx, tz[i] = qz;
+    if (kick) {  // second half kick of velocity Verlet
+      g.vx[i] += hdt * sx * inv_m[i], g.vz[i] += hdt * sz * inv_m[i], g.wy[i] += hdt * qy * inv_I[i];
+      if constexpr (D == 3) g.vy[i] += hdt * sy * inv_m[i], g.wx[i] += hdt * qx * inv_I[i], g.wz[i] += hdt * qz * inv_I[i];
+    }
+  }
+  P.max_ov = max_ov, P.worst_id = worst_id, P.diss = diss;
+}
+
+bool Engine::Impl::overlap_exceeded() const {
+  double mo = 0;
+  for (int t = 0; t < threads; ++t) mo = std::max(mo, part[t].max_ov);
+  return mo / cfg.grains.d_m > cfg.max_overlap_over_d;
+}
+
+template <bool BUD> void Engine::Impl::finish_forces() {
   double mo = 0;
   std::size_t nc = 0;
   std::int64_t worst = -1;
-  for (int t = 0; t < T; ++t) {
-    if (part_overlap[t] > mo) mo = part_overlap[t], worst = part_worst[t];
-    nc += part_contacts[t];
-    if constexpr (BUD) bud.dissipated_j += part_diss[t];
+  for (int t = 0; t < threads; ++t) {
+    if (part[t].max_ov > mo) mo = part[t].max_ov, worst = part[t].worst_id;
+    nc += part[t].contacts;
+    if constexpr (BUD) bud.dissipated_j += part[t].diss;
   }
   const double ov = mo / cfg.grains.d_m;
   stats.max_overlap_over_d = std::max(stats.max_overlap_over_d, ov);
@@ -598,6 +684,19 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces(bool kick
     error = fmt::format("runaway overlap at grain id {}: {:.3g} d > {:.3g} d", worst, ov, cfg.max_overlap_over_d);
   }
   need_forces = false;
+}
+
+// One force evaluation on its own (before the first step, after plates or grains changed).
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces(bool kick) {
+  if (row_contacts.size() != g.size()) row_contacts.assign(g.size(), 0);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    pair_pass<D, PX, FR, BUD>(t);
+#pragma omp barrier
+    grain_pass<D, PX, FR, BUD>(t, kick);
+  }
+  finish_forces<BUD>();
 }
 
 void Engine::Impl::check_state(long step_index) {
@@ -624,112 +723,182 @@ void Engine::Impl::check_state(long step_index) {
     throw_energy(step_index, ke, energy_blowup_factor * energy_avail_last, fastest, "kinetic energy");
 }
 
-template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps) {
-  const std::size_t n = g.size();
+// First half kick and drift of thread t's grains (velocity Verlet, as LAMMPS fix nve/sphere), with the guard
+// data folded in branch-free (largest v^2; bad = a z outside [-d, z_lost] or a v^2 that is not finite) and the
+// sums of the displacements since the last rebuild.
+template <int D, bool PX> void Engine::Impl::drift_pass(int t) {
   const double dt = cfg.dt_s, h = 0.5 * cfg.dt_s;
-  const double half_skin2 = 0.25 * cfg.skin_m * cfg.skin_m;
   const double z_lo = -cfg.grains.d_m, z_hi = cfg.z_lost_m;  // lost-grain bounds [m] (as check_state)
   const double v2_inf = std::numeric_limits<double>::infinity();
+  const std::size_t lo = grain_lo(t), hi = grain_lo(t + 1);
+  double* X = g.x.data();
+  double* Y = g.y.data();
+  double* Z = g.z.data();
+  double* VX = g.vx.data();
+  double* VY = g.vy.data();
+  double* VZ = g.vz.data();
+  double sdx = 0, sdy = 0, sdz = 0;
+  double v2max = 0;
+  bool bad = false;
+  for (std::size_t i = lo; i < hi; ++i) {
+    VX[i] += h * fx[i] * inv_m[i];
+    VZ[i] += h * fz[i] * inv_m[i];
+    g.wy[i] += h * ty[i] * inv_I[i];
+    X[i] += dt * VX[i];
+    Z[i] += dt * VZ[i];
+    dispx[i] += dt * VX[i], dispz[i] += dt * VZ[i];
+    sdx += dispx[i], sdz += dispz[i];
+    if constexpr (D == 3) {
+      VY[i] += h * fy[i] * inv_m[i];
+      g.wx[i] += h * tx[i] * inv_I[i];
+      g.wz[i] += h * tz[i] * inv_I[i];
+      Y[i] += dt * VY[i];
+      dispy[i] += dt * VY[i];
+      sdy += dispy[i];
+    }
+    double v2 = VX[i] * VX[i] + VZ[i] * VZ[i];
+    if constexpr (D == 3) v2 += VY[i] * VY[i];
+    v2max = std::max(v2max, v2);
+    bad |= !(Z[i] >= z_lo) | !(Z[i] <= z_hi) | !(v2 < v2_inf);
+    if constexpr (PX) {
+      if (X[i] >= cfg.length_x_m) X[i] -= cfg.length_x_m, imgx[i] += 1;
+      else if (X[i] < 0) X[i] += cfg.length_x_m, imgx[i] -= 1;
+    }
+    if constexpr (D == 3) {
+      if (Y[i] >= cfg.width_y_m) Y[i] -= cfg.width_y_m;
+      else if (Y[i] < 0) Y[i] += cfg.width_y_m;
+    }
+  }
+  Part& P = part[t];
+  P.sum[0] = sdx, P.sum[1] = sdy, P.sum[2] = sdz;
+  P.v2 = v2max, P.bad = bad;
+}
+
+// After every drift_pass: thread t's largest squared deviation of a displacement from the mean displacement
+// (the partial sums combined in thread order, so the rebuild steps do not depend on scheduling).
+template <int D> void Engine::Impl::deviation_pass(int t) {
+  const std::size_t n = g.size();
+  double ax = 0, ay = 0, az = 0;
+  for (int u = 0; u < threads; ++u) ax += part[u].sum[0], ay += part[u].sum[1], az += part[u].sum[2];
+  const double inv_n = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
+  const double mx = ax * inv_n, my = ay * inv_n, mz = az * inv_n;
+  double w = 0;
+  for (std::size_t i = grain_lo(t), hi = grain_lo(t + 1); i < hi; ++i) {
+    const double ex = dispx[i] - mx, ez = dispz[i] - mz;
+    double e2 = ex * ex + ez * ez;
+    if constexpr (D == 3) e2 += (dispy[i] - my) * (dispy[i] - my);
+    w = std::max(w, e2);
+    if (!(e2 == e2)) w = e2;  // NaN propagates to the test below
+  }
+  part[t].dev = w;
+}
+
+// The step loop. One parallel region runs many steps: every thread drifts, sums and kicks its own block of
+// grains and computes the contacts of its own rows of the neighbour list, with four barriers per step (after
+// the drift: displacement sums; after the deviations: the rebuild and guard decision; after the pair pass:
+// every force buffer complete; after the grain pass: the overlap decision). Every thread takes the same
+// decisions from the same partial results, so all leave the region together when a step needs serial work: a
+// neighbour-list rebuild, a guard that fired, the runaway-overlap stop, the state check every 256 steps, or
+// the end. The serial work is the same, in the same order, as in a step-by-step loop.
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps) {
+  const std::size_t n = g.size();
+  const double dt = cfg.dt_s;
+  const double half_skin2 = 0.25 * cfg.skin_m * cfg.skin_m;
+  const double energy_factor = energy_blowup_factor;
   if (need_rebuild) rebuild<D, PX, FR>();
   if (need_forces) forces<D, PX, FR, BUD>();
   if (!energy_ready) init_energy();
-  for (long s = 0; s < nsteps; ++s) {
-    // first half kick and drift (velocity Verlet, as LAMMPS fix nve/sphere), in parallel blocks; then the
-    // rebuild test: a grain moved more than skin/2 relative to the mean displacement (pair distances are
-    // invariant under a common translation, so this is as safe as the absolute criterion). Partial sums
-    // are combined in thread order, so the rebuild steps do not depend on scheduling.
-    double worst = 0;
+  if (row_contacts.size() != n) row_contacts.assign(n, 0);
+  enum class Leave { done, rebuild, guard, overlap, check };
+  long s = 0;             // steps begun
+  bool drifted = false;   // the drift of step stats.steps is done (its forces not yet)
+  while (s < nsteps || drifted) {
+    Leave leave = Leave::done;
+    double worst = 0, v2 = 0;  // of the last drift (rebuild test, energy guard)
+    bool bad = false;
+    const bool had_error = !error.empty();  // a runaway overlap of an earlier force evaluation
+    const long s0 = s, steps0 = stats.steps;
+    const bool drifted0 = drifted;
+    long s_end = s0;
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
-      const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
-      double* X = g.x.data();
-      double* Y = g.y.data();
-      double* Z = g.z.data();
-      double* VX = g.vx.data();
-      double* VY = g.vy.data();
-      double* VZ = g.vz.data();
-      double sdx = 0, sdy = 0, sdz = 0;
-      // guards folded into the loop, branch-free: largest v^2; bad = a z outside [-d, z_lost] or a v^2 that is
-      // not finite (NaN or inf)
-      double v2max = 0;
-      bool bad = false;
-      for (std::size_t i = lo; i < hi; ++i) {
-        VX[i] += h * fx[i] * inv_m[i];
-        VZ[i] += h * fz[i] * inv_m[i];
-        g.wy[i] += h * ty[i] * inv_I[i];
-        X[i] += dt * VX[i];
-        Z[i] += dt * VZ[i];
-        dispx[i] += dt * VX[i], dispz[i] += dt * VZ[i];
-        sdx += dispx[i], sdz += dispz[i];
-        if constexpr (D == 3) {
-          VY[i] += h * fy[i] * inv_m[i];
-          g.wx[i] += h * tx[i] * inv_I[i];
-          g.wz[i] += h * tz[i] * inv_I[i];
-          Y[i] += dt * VY[i];
-          dispy[i] += dt * VY[i];
-          sdy += dispy[i];
-        }
-        double v2 = VX[i] * VX[i] + VZ[i] * VZ[i];
-        if constexpr (D == 3) v2 += VY[i] * VY[i];
-        v2max = std::max(v2max, v2);
-        bad |= !(Z[i] >= z_lo) | !(Z[i] <= z_hi) | !(v2 < v2_inf);
-        if constexpr (PX) {
-          if (X[i] >= cfg.length_x_m) X[i] -= cfg.length_x_m, imgx[i] += 1;
-          else if (X[i] < 0) X[i] += cfg.length_x_m, imgx[i] -= 1;
-        }
-        if constexpr (D == 3) {
-          if (Y[i] >= cfg.width_y_m) Y[i] -= cfg.width_y_m;
-          else if (Y[i] < 0) Y[i] += cfg.width_y_m;
-        }
-      }
-      part_sum[t][0] = sdx, part_sum[t][1] = sdy, part_sum[t][2] = sdz;
-      part_v2[t] = v2max, part_bad[t] = bad;
+      long ls = s0, lsteps = steps0;
+      bool pending = drifted0;
+      for (;;) {
+        if (pending) {  // forces of step lsteps (a rebuild, if one was due, is done)
+          pair_pass<D, PX, FR, BUD>(t);
 #pragma omp barrier
-      double ax = 0, ay = 0, az = 0;
-      for (int u = 0; u < threads; ++u) ax += part_sum[u][0], ay += part_sum[u][1], az += part_sum[u][2];
-      const double inv_n = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
-      const double mx = ax * inv_n, my = ay * inv_n, mz = az * inv_n;
-      double w = 0;
-      for (std::size_t i = lo; i < hi; ++i) {
-        const double ex = dispx[i] - mx, ez = dispz[i] - mz;
-        double e2 = ex * ex + ez * ez;
-        if constexpr (D == 3) e2 += (dispy[i] - my) * (dispy[i] - my);
-        w = std::max(w, e2);
-        if (!(e2 == e2)) w = e2;  // NaN propagates to the test below
+          grain_pass<D, PX, FR, BUD>(t, true);
+#pragma omp barrier
+          const bool err = had_error || overlap_exceeded();
+          if (t == 0) finish_forces<BUD>();
+          if (err) {
+            if (t == 0) leave = Leave::overlap;
+            break;
+          }
+          if ((lsteps & 255) == 0) {
+            if (t == 0) leave = Leave::check;
+            break;
+          }
+          pending = false;
+        }
+        if (ls >= nsteps) break;  // Leave::done
+        drift_pass<D, PX>(t);
+#pragma omp barrier
+        deviation_pass<D>(t);
+#pragma omp barrier
+        ++ls, ++lsteps, pending = true;
+        if (t == 0) time += dt, ++stats.steps;
+        double w = 0, vv = 0;
+        bool b = false;
+        for (int u = 0; u < threads; ++u) {
+          if (!(part[u].dev <= w)) w = part[u].dev;
+          b |= part[u].bad, vv = std::max(vv, part[u].v2);
+        }
+        const bool guard = b || 0.5 * mass_min * vv > energy_factor * energy_avail_last;
+        const bool rebuild_due = n > 0 && !(w <= half_skin2);
+        if (guard || rebuild_due) {
+          if (t == 0) {
+            leave = guard ? Leave::guard : Leave::rebuild;
+            worst = w, v2 = vv, bad = b;
+          }
+          break;
+        }
       }
-      part_max[t] = w;
+      if (t == 0) s_end = ls;
     }
-    for (int u = 0; u < threads; ++u)
-      if (!(part_max[u] <= worst)) worst = part_max[u];
-    time += dt;
-    ++stats.steps;
-    {  // per-step guards: a non-finite velocity or position, a lost grain, one grain's KE beyond the energy bound
-      double v2 = 0;
-      bool bad = false;
-      for (int u = 0; u < threads; ++u) bad |= part_bad[u], v2 = std::max(v2, part_v2[u]);
-      if (bad) check_state(stats.steps);  // throws, naming the grain
-      if (0.5 * mass_min * v2 > energy_blowup_factor * energy_avail_last) {
-        std::size_t at = 0;  // the fastest grain (a rare event: a pass to find it)
-        for (std::size_t i = 1; i < n; ++i)
-          if (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i] >
-              g.vx[at] * g.vx[at] + g.vy[at] * g.vy[at] + g.vz[at] * g.vz[at])
-            at = i;
-        throw_energy(stats.steps, 0.5 * mass[at] * v2, energy_blowup_factor * energy_avail_last, at,
-                     "one grain's kinetic energy");
+    s = s_end;
+    drifted = leave == Leave::guard || leave == Leave::rebuild;
+    switch (leave) {
+      case Leave::done: break;
+      case Leave::guard: {  // a non-finite velocity or position, a lost grain, one grain's KE beyond the bound
+        if (bad) check_state(stats.steps);  // throws, naming the grain
+        if (0.5 * mass_min * v2 > energy_factor * energy_avail_last) {
+          std::size_t at = 0;  // the fastest grain (a rare event: a pass to find it)
+          for (std::size_t i = 1; i < n; ++i)
+            if (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i] >
+                g.vx[at] * g.vx[at] + g.vy[at] * g.vy[at] + g.vz[at] * g.vz[at])
+              at = i;
+          throw_energy(stats.steps, 0.5 * mass[at] * v2, energy_factor * energy_avail_last, at,
+                       "one grain's kinetic energy");
+        }
+        if (n > 0 && !(worst <= half_skin2)) {
+          if (!std::isfinite(worst)) check_state(stats.steps);
+          rebuild<D, PX, FR>();
+        }
+        break;
       }
+      case Leave::rebuild:
+        if (!std::isfinite(worst)) check_state(stats.steps);
+        rebuild<D, PX, FR>();
+        break;
+      case Leave::overlap:
+        check_state(stats.steps);
+        throw NumericalError(fmt::format("step {} (t = {:.6g} s): {} (time step too large or contacts too soft "
+                                         "for these speeds)", stats.steps, time, error));
+      case Leave::check: check_state(stats.steps); break;
     }
-    if (n > 0 && !(worst <= half_skin2)) {
-      if (!std::isfinite(worst)) check_state(stats.steps);
-      rebuild<D, PX, FR>();
-    }
-    forces<D, PX, FR, BUD>(true);
-    if (!error.empty()) {
-      check_state(stats.steps);
-      throw NumericalError(fmt::format("step {} (t = {:.6g} s): {} (time step too large or contacts too soft "
-                                       "for these speeds)", stats.steps, time, error));
-    }
-    if ((stats.steps & 255) == 0) check_state(stats.steps);
   }
 }
 

@@ -310,6 +310,32 @@ TEST(DemInvariants, SameSeedAndThreadsGiveIdenticalRuns) {
   }
 }
 
+// The step loop runs many steps in one parallel region and leaves it for serial work (a rebuild, the state
+// check every 256 steps, the end of a step() call): how the steps are cut into step() calls must not change
+// the run, for one thread and for splits of the grains and rows among 2 and 3 threads.
+TEST(DemInvariants, StepChunkingDoesNotChangeTheRun) {
+  for (int threads : {1, 2, 3}) {
+    Scene s;
+    s.init.columns = 40, s.init.rows = 10, s.chute_length_m = 2.0;
+    s.grains.kn_n_m = 2e4;
+    s.run.threads = threads;
+    EngineConfig c = EngineConfig::from_scene(s);
+    c.max_overlap_over_d = 0.5;
+    Engine a(c, make_lattice_grains(s)), b(c, make_lattice_grains(s));
+    a.step(900);
+    for (long n : {1L, 37L, 255L, 1L, 256L, 350L}) b.step(n);  // 900 steps, chunk ends on and off 256
+    ASSERT_GT(a.stats().rebuilds, 3) << threads;  // the run crosses several rebuilds
+    EXPECT_EQ(a.stats().rebuilds, b.stats().rebuilds) << threads;
+    EXPECT_EQ(a.stats().steps, b.stats().steps) << threads;
+    EXPECT_EQ(a.time_s(), b.time_s()) << threads;
+    EXPECT_EQ(a.stats().contacts, b.stats().contacts) << threads;
+    ASSERT_EQ(a.grains().x, b.grains().x) << threads;
+    ASSERT_EQ(a.grains().z, b.grains().z) << threads;
+    ASSERT_EQ(a.grains().vx, b.grains().vx) << threads;
+    ASSERT_EQ(a.grains().wy, b.grains().wy) << threads;
+  }
+}
+
 TEST(DemInvariants, RunawayOverlapStopsWithStepAndGrain) {
   EngineConfig c = free_space(Dimension::two_d, 0.5, 0.0);
   c.max_overlap_over_d = 0.05;
