@@ -123,10 +123,18 @@ struct Tally {
 
 // One case: the solver against the reference. `borderline` counts decisions within 1e-9 of a
 // threshold (H = 1 or Fr2^2 = k), where either answer is correct to the inputs' rounding.
+void check_solution(const BalanceInput& in, const Reference& ref, const BalanceSolution& s, Tally& t);
+
+// Both solvers against one reference: the general one (size) and the sweep's largest-root Newton
+// (solve_augmented_belanger_largest, same contract).
 void check(const BalanceInput& in, Tally& t) {
-  ++t.cases;
-  const BalanceSolution s = solve_augmented_belanger(in);
   const Reference ref = reference(in);
+  check_solution(in, ref, solve_augmented_belanger(in), t);
+  check_solution(in, ref, solve_augmented_belanger_largest(in), t);
+}
+
+void check_solution(const BalanceInput& in, const Reference& ref, const BalanceSolution& s, Tally& t) {
+  ++t.cases;
   if (s.status != ref.status) {
     // A decision on a threshold (within 1e-8) or at a double root that the double cubic cannot
     // resolve (the pair's separation ~ sqrt(eps)) may go either way, but nothing else may.

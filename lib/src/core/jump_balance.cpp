@@ -3,6 +3,7 @@
 #include <gsl/gsl_poly.h>
 
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 
 namespace granjump {
@@ -84,6 +85,51 @@ BalanceSolution solve_augmented_belanger(const BalanceInput& in) noexcept {
     }
   }
   sol.status = any_above_one ? BalanceStatus::no_subcritical_root : BalanceStatus::no_root_above_one;
+  return sol;
+}
+
+BalanceSolution solve_augmented_belanger_largest(const BalanceInput& in) noexcept {
+  const auto a = belanger_cubic_coefficients(in);
+  // Monic P/a3 = H^3 + b H^2 + c H + e; for H > 0, P/a3 >= H^3 - B H^2 - C H when e >= 0.
+  if (!(a[3] > 0) || !(a[0] >= 0)) return solve_augmented_belanger(in);
+  const double inv3 = 1.0 / a[3];
+  const double B = std::fmax(-a[2] * inv3, 0.0), C = std::fmax(-a[1] * inv3, 0.0);
+  double H = 0.5 * (B + std::sqrt(B * B + 4.0 * C));  // >= every positive root (dimensionless H)
+  const double inflection = -a[2] * (inv3 / 3.0);
+  if (!(H > 1.0) || !std::isfinite(H) || !(H > inflection)) return solve_augmented_belanger(in);
+  Evaluation e = evaluate(a, H);
+  // Halley steps (cubic convergence: 3 from a bound 6 % high), Newton where Halley's denominator is not
+  // positive; a double root converges linearly. Whatever the path, the result is certified below.
+  double previous_step = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < 200 && e.value != 0; ++it) {
+    if (!(e.derivative > 0)) return solve_augmented_belanger(in);
+    const double second = 6.0 * a[3] * H + 2.0 * a[2];  // P''
+    const double denom = 2.0 * e.derivative * e.derivative - e.value * second;
+    const double step = denom > 0 ? 2.0 * e.value * e.derivative / denom : e.value / e.derivative;
+    const double next = H - step;
+    if (!(next > inflection)) return solve_augmented_belanger(in);
+    const Evaluation en = evaluate(a, next);
+    if (it > 0 && !(std::fabs(en.value) < std::fabs(e.value))) break;  // rounding floor reached
+    H = next;
+    e = en;
+    const double size = std::fabs(step);
+    // Converging cubically (the step fell by 1e3 or more): the error left is ~ step^3, below rounding.
+    if (size <= 1e-7 * H && size <= 1e-3 * previous_step) break;
+    if (size <= 4e-16 * H) break;
+    previous_step = size;
+  }
+  // Certificate: right of the inflection P' increases, so a root there with P' > 0 is the largest.
+  if (!(std::fabs(e.value) <= residual_bound * e.magnitude) || !(H > 1.0) || !(e.derivative > 0) ||
+      !(H > inflection))
+    return solve_augmented_belanger(in);
+  const double fr2_down = in.froude_sq / (in.density_ratio * in.density_ratio * H * H * H);
+  if (!(fr2_down < in.k)) return solve_augmented_belanger(in);
+  BalanceSolution sol;
+  sol.status = BalanceStatus::ok;
+  sol.height_ratio = H;
+  sol.downstream_froude_sq = fr2_down;
+  sol.residual_relative = std::fabs(e.value) / e.magnitude;
+  sol.condition_number = e.magnitude / std::fabs(H * e.derivative);
   return sol;
 }
 

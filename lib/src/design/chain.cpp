@@ -37,7 +37,8 @@ inline const SlopeTrig& slope_trig(double slope_rad) noexcept {
 
 }  // namespace
 
-ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out) noexcept {
+ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out,
+                           BalanceRoots roots) noexcept {
   const SlopeTrig& trig = slope_trig(in.slope_rad);
   const double cos_z = trig.cos_z;
   const double g_cos = gravity_m_s2 * cos_z;
@@ -63,7 +64,7 @@ ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, Cha
   out.density_ratio = in.phi_down / in.phi;
   out.lambda = out.length_over_h * (trig.tan_z - in.mu_eff);
   const BalanceInput bal{out.froude_classic * out.froude_classic, out.density_ratio, out.lambda, in.k};
-  out.balance = solve_augmented_belanger(bal);
+  out.balance = roots == BalanceRoots::all ? solve_augmented_belanger(bal) : solve_augmented_belanger_largest(bal);
   out.height_ratio_classic = classic_belanger_height_ratio(out.froude_classic);
   if (out.balance.status == BalanceStatus::no_root_above_one) return out.status = ChainStatus::no_balance_root;
   if (out.balance.status == BalanceStatus::no_subcritical_root) return out.status = ChainStatus::no_subcritical_root;

@@ -211,7 +211,7 @@ void ChainSweepModel::evaluate(std::size_t n, const double* const* inputs, doubl
     SampleCause cause = check(x, gamma);
     if (cause == SampleCause::valid) {
       // gamma uncertain: beta fixed, alpha = gamma / beta (gamma = alpha beta, sec. 4.2).
-      switch (evaluate_chain(x, {gamma / beta_, beta_, gamma}, o)) {
+      switch (evaluate_chain(x, {gamma / beta_, beta_, gamma}, o, BalanceRoots::physical)) {
         case ChainStatus::ok: break;
         case ChainStatus::subcritical: cause = SampleCause::subcritical; break;
         case ChainStatus::no_balance_root: cause = SampleCause::no_balance_root; break;

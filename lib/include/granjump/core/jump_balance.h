@@ -42,6 +42,18 @@ std::array<double, 4> belanger_cubic_coefficients(const BalanceInput& in);
 // noexcept and allocation-free: safe in the sweep's hot loop.
 BalanceSolution solve_augmented_belanger(const BalanceInput& in) noexcept;
 
+// The same choice without the closed form, for the sweep's hot loop: the physical root is decided by
+// the LARGEST real root alone (Fr2^2 = Fr^2/(R^2 H^3) falls with H, so if the largest root H > 1 is
+// supercritical every smaller one is too). Newton from an upper bound of the positive roots,
+// U = (B + sqrt(B^2 + 4C))/2 with -B, -C the negative parts of the monic a2, a1 (a0 > 0 only raises
+// P for H > 0), by Halley steps while every iterate stays right of the inflection point -a2/(3 a3),
+// where P is convex and P' increasing: a root there with P' > 0 is certainly the largest. Returns status ok with height_ratio, residual_relative (same
+// 1e-12 bound), condition_number and downstream_froude_sq, but real_root_count = 0 and no
+// real_roots. Whenever that path cannot conclude ok (no bound, an iterate left of the inflection,
+// P' <= 0, residual above the bound, H <= 1, supercritical) it returns solve_augmented_belanger(in),
+// so the status and the root are those of the general solver.
+BalanceSolution solve_augmented_belanger_largest(const BalanceInput& in) noexcept;
+
 // Why the root was chosen (or why none was), one sentence for reports.
 std::string explain_root_choice(const BalanceInput& in, const BalanceSolution& sol);
 

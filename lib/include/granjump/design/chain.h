@@ -76,7 +76,13 @@ struct ChainOutput {
   double load_per_width_n_m = 0;
 };
 
+// Which roots of the balance cubic the chain reports: `all` (GSL's closed form, every real root in
+// out.balance.real_roots, for `size`'s report) or `physical` (the chosen root only, by
+// solve_augmented_belanger_largest: the same status and H, no root list; the sweep's hot loop).
+enum class BalanceRoots { all, physical };
+
 // Evaluates the chain; inputs are assumed validated (see validate_design_input).
-ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out) noexcept;
+ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out,
+                           BalanceRoots roots = BalanceRoots::all) noexcept;
 
 }  // namespace granjump
