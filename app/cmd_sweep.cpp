@@ -18,10 +18,11 @@ struct SweepOptions {
   std::string spec, method = "mc", sequence = "sobol", format = "text", out, plot;
   std::size_t samples = 100000, sensitivity_samples = 32768;
   std::uint64_t seed = 1;
-  int replicates = 16, threads = 0, bootstrap = 200;
+  int replicates = 0, threads = 0, bootstrap = 200;  // replicates 0: the method's default (lhs 16, qmc 8)
   std::vector<double> quantiles;
   double confidence = 0.95, dam_height = 0;
   bool sensitivity = false;
+  std::string qmc_order = "importance";
 };
 
 // A progress bar on stderr, only when stderr is a terminal and the run has taken more than 1 s.
@@ -57,13 +58,17 @@ void register_sweep(CLI::App& app) {
       ->check(CLI::IsMember({"sobol", "halton"}));
   sub->add_option("--samples", o->samples, "number of samples N (default 100000)");
   sub->add_option("--seed", o->seed, "random seed (default 1); results are bit-identical for a seed");
-  sub->add_option("--replicates", o->replicates, "lhs/qmc: independent randomisations R (default 16)");
+  sub->add_option("--replicates", o->replicates, "lhs/qmc: independent randomisations R (default: lhs 16, qmc 8)");
   sub->add_option("--threads", o->threads, "OpenMP threads (default: all cores); does not change the result");
   sub->add_option("--quantiles", o->quantiles, "probabilities, comma-separated (default 0.05,0.5,0.95,0.99)")
       ->delimiter(',');
   sub->add_option("--confidence", o->confidence, "confidence level of every interval (default 0.95)");
   sub->add_option("--dam-height", o->dam_height, "dam height H [m]: report P(required height > H)");
   sub->add_flag("--sensitivity", o->sensitivity, "add Sobol indices of the required dam height");
+  sub->add_option("--qmc-order", o->qmc_order,
+                  "qmc: which inputs take the first sequence coordinates: importance (default; by total Sobol "
+                  "index of a 1024-row pilot) or spec (the spec's order)")
+      ->check(CLI::IsMember({"importance", "spec"}));
   sub->add_option("--sensitivity-samples", o->sensitivity_samples,
                   "base rows N of the Saltelli design (default 32768; N (d + 2) runs)");
   sub->add_option("--bootstrap", o->bootstrap, "bootstrap resamples of the Sobol intervals (default 200)");
@@ -84,6 +89,7 @@ void register_sweep(CLI::App& app) {
     s.confidence = o->confidence;
     if (sub->count("--dam-height")) s.dam_height_m = o->dam_height;
     s.sensitivity = o->sensitivity;
+    s.qmc_importance_order = o->qmc_order == "importance";
     s.sensitivity_samples = o->sensitivity_samples;
     s.bootstrap = o->bootstrap;
     s.keep_inputs = !o->out.empty();

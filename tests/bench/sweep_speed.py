@@ -3,7 +3,7 @@
 alternated in one run (so a loaded machine inflates them alike), with CPU time (user + sys of the
 child) beside wall time, and the load average before and after.
 
-  /usr/bin/python3 tests/bench/sweep_speed.py [--reps K] [--threads T] GRANJUMP [GRANJUMP_OLD ...]
+  /usr/bin/python3 tests/bench/sweep_speed.py [--reps K] [--threads T] [--spec FILE] GRANJUMP [GRANJUMP_OLD ...]
 
 Each repetition runs, for every binary, `sweep --spec examples/sweep-catching-dam.toml --samples
 1000000` with the spec's method (qmc) and with `--method mc`, then `tests/bench/sweep_numpy_baseline.py
@@ -36,13 +36,15 @@ def main():
     ap.add_argument("binaries", nargs="+")
     ap.add_argument("--reps", type=int, default=7)
     ap.add_argument("--threads", type=int, default=0, help="--threads for granjump (0: all cores)")
+    ap.add_argument("--spec", default=SPEC, help="spec file (default examples/sweep-catching-dam.toml); give one with "
+                    "coefficients = \"dem\" to time an older binary whose default set differs")
     a = ap.parse_args()
     load0 = os.getloadavg()
     rows = {}
     for _ in range(a.reps):
         for b in a.binaries:
             for m in ("qmc", "mc"):
-                cmd = [b, "sweep", "--spec", SPEC, "--samples", "1000000"]
+                cmd = [b, "sweep", "--spec", a.spec, "--samples", "1000000"]
                 if m == "mc":
                     cmd += ["--method", "mc"]
                 if a.threads:

@@ -1,8 +1,7 @@
 // Figures of a sweep, drawn by gnuplot (pngcairo terminal): the data go to .dat files beside the
-// PNGs (so a user can replot them), gnuplot reads a script on its standard input.
+// PNGs (so a user can replot them), with the gnuplot script sweep_plots.gp that draws them.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fmt/format.h>
 
 #include "granjump/core/atomic_file.h"
@@ -80,13 +79,15 @@ std::vector<std::filesystem::path> write_sweep_plots(const SweepResult& r, const
                       gnuplot_quoted(dir / "sobol-indices.dat"), r.sensitivity->base_rows);
   }
   gp += "set output\n";
-  FILE* pipe = popen("gnuplot 2>&1", "w");
-  if (!pipe) throw InputError("--plot: cannot run gnuplot (install the Debian package gnuplot-nox)");
-  std::fputs(gp.c_str(), pipe);
-  const int rc = pclose(pipe);
-  if (rc != 0) {
+  // One launcher for every --plot (core/gnuplot.h): a gnuplot failure is a runtime error (exit 1), as
+  // in measure and validate; the script stays beside the figures.
+  const fs::path script = dir / "sweep_plots.gp";
+  write_file_atomically(script, gp);
+  try {
+    run_gnuplot(script);
+  } catch (...) {
     for (const auto& p : pngs) fs::remove(p.string() + ".tmp", ec);
-    throw InputError(fmt::format("--plot: gnuplot failed (exit status {}); is the Debian package gnuplot-nox installed?", rc));
+    throw;
   }
   for (const auto& p : pngs) {
     fs::rename(p.string() + ".tmp", p, ec);

@@ -58,6 +58,14 @@ void SamplingOptions::validate() const {
                                    samples, to_string(method), replicates));
   }
   if (threads < 0) throw InputError(fmt::format("--threads = {}: expected >= 1 (or 0 for all cores)", threads));
+  if (!qmc_coordinates.empty()) {
+    std::vector<bool> seen(qmc_coordinates.size(), false);
+    for (std::size_t c : qmc_coordinates) {
+      if (c >= seen.size() || seen[c])
+        throw InputError(fmt::format("qmc coordinate order: {} is not a permutation of 0..{}", c, seen.size() - 1));
+      seen[c] = true;
+    }
+  }
 }
 
 namespace {
@@ -156,6 +164,8 @@ UnitSampler::UnitSampler(std::size_t dims, const SamplingOptions& options) : dim
     const std::size_t r = static_cast<std::size_t>(options.replicates);
     for (std::size_t g = 0; g < r; ++g) offsets_.push_back(offsets_.back() + n / r + (g < n % r ? 1 : 0));
   }
+  if (!options.qmc_coordinates.empty() && options.qmc_coordinates.size() != dims)
+    throw InputError(fmt::format("qmc coordinate order has {} entries for {} inputs", options.qmc_coordinates.size(), dims));
   if (options.method == SamplingMethod::qmc && dims > 0) {
     const gsl_qrng_type* type = options.sequence == QmcSequence::sobol ? gsl_qrng_sobol : gsl_qrng_halton;
     if (dims > type->max_dimension)
@@ -212,8 +222,9 @@ void UnitSampler::fill(std::size_t g, double* u) const {
         for (std::size_t j = 0; j < d; ++j) {
           const std::uint32_t* t = tables.data() + j * 5 * 256;
           const std::uint32_t shift = t[4 * 256];
+          const std::size_t c = coordinate(j);
           for (std::size_t i = 0; i < n; ++i) {
-            const auto k = static_cast<std::uint32_t>(qmc_base_[i * d + j] * scale);
+            const auto k = static_cast<std::uint32_t>(qmc_base_[i * d + c] * scale);
             const std::uint32_t y = t[k & 255u] ^ t[256 + ((k >> 8) & 255u)] ^ t[512 + ((k >> 16) & 255u)] ^
                                     t[768 + (k >> 24)] ^ shift;
             u[j * n + i] = (static_cast<double>(y) + 0.5) / scale;
@@ -223,8 +234,9 @@ void UnitSampler::fill(std::size_t g, double* u) const {
         // Cranley-Patterson rotation: x + s mod 1, one uniform s per column.
         for (std::size_t j = 0; j < d; ++j) {
           const double shift = gsl_rng_uniform(rng.get());
+          const std::size_t c = coordinate(j);
           for (std::size_t i = 0; i < n; ++i) {
-            double v = qmc_base_[i * d + j] + shift;
+            double v = qmc_base_[i * d + c] + shift;
             u[j * n + i] = v >= 1.0 ? v - 1.0 : v;
           }
         }
@@ -352,6 +364,34 @@ void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols
   }
 }
 
+void gaussian_copula(double* u, std::size_t n, const std::vector<std::size_t>& cols,
+                     const Eigen::MatrixXd& score_correlation) {
+  const std::size_t m = cols.size();
+  if (m < 2) return;
+  const Eigen::LLT<Eigen::MatrixXd> llt(score_correlation);
+  if (llt.info() != Eigen::Success) throw InputError("rank correlation matrix is not positive definite");
+  const Eigen::MatrixXd L = llt.matrixL();
+  constexpr std::size_t block = 256;
+  std::vector<double> z(m * block);
+  for (std::size_t b = 0; b < n; b += block) {
+    const std::size_t nb = std::min(block, n - b);
+    for (std::size_t c = 0; c < m; ++c) {
+      const double* uc = u + cols[c] * n + b;
+      for (std::size_t i = 0; i < nb; ++i) z[c * block + i] = gsl_cdf_ugaussian_Pinv(uc[i]);
+    }
+    // Row c > 0 of L z; column 0 is left as it is (L(0,0) = 1).
+    for (std::size_t c = 1; c < m; ++c) {
+      double* uc = u + cols[c] * n + b;
+      for (std::size_t i = 0; i < nb; ++i) {
+        double v = 0;
+        for (std::size_t l = 0; l <= c; ++l) v += L(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(l)) * z[l * block + i];
+        // Phi(v) in (0, 1); clamped away from 0 and 1 as the unit points are (a quantile of 0 or 1 may be infinite).
+        uc[i] = std::clamp(gsl_cdf_ugaussian_P(v), 0x1p-60, 1.0 - 0x1p-53);
+      }
+    }
+  }
+}
+
 int sweep_thread_count(const SamplingOptions& options) {
   return options.threads > 0 ? options.threads : omp_get_max_threads();
 }
@@ -386,6 +426,25 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
       throw InputError("rank correlation matrix is not positive definite: the pairs given contradict each other");
   }
 
+  // qmc: the copula's columns in the order of their sequence coordinates (most important first).
+  std::vector<std::size_t> copula_cols;
+  Eigen::MatrixXd copula_corr;
+  if (options.method == SamplingMethod::qmc && !corr_cols.empty()) {
+    std::vector<std::size_t> idx(corr_cols.size());
+    std::iota(idx.begin(), idx.end(), std::size_t{0});
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+      return sampler.coordinate(corr_cols[a]) < sampler.coordinate(corr_cols[b]);
+    });
+    const auto m = static_cast<Eigen::Index>(idx.size());
+    copula_corr.resize(m, m);
+    for (Eigen::Index a = 0; a < m; ++a) {
+      copula_cols.push_back(corr_cols[idx[static_cast<std::size_t>(a)]]);
+      for (Eigen::Index b = 0; b < m; ++b)
+        copula_corr(a, b) = score_corr(static_cast<Eigen::Index>(idx[static_cast<std::size_t>(a)]),
+                                       static_cast<Eigen::Index>(idx[static_cast<std::size_t>(b)]));
+    }
+  }
+
   SampleTable t;
   t.size = n_total;
   // Uninitialised columns (SampleColumn): every element is written below, by the thread of its group.
@@ -415,7 +474,10 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
       u.resize(n * d);
       try {
         sampler.fill(g, u.data());
-        if (!corr_cols.empty()) iman_conover(u.data(), n, corr_cols, score_corr, options.seed, g);
+        if (!corr_cols.empty()) {
+          if (options.method == SamplingMethod::qmc) gaussian_copula(u.data(), n, copula_cols, copula_corr);
+          else iman_conover(u.data(), n, corr_cols, score_corr, options.seed, g);
+        }
       } catch (const std::exception& e) {
 #pragma omp critical
         failure = e.what();

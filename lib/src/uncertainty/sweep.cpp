@@ -9,12 +9,15 @@
 #include <fmt/format.h>
 #include <iterator>
 #include <limits>
+#include <numeric>
 #include <nlohmann/json.hpp>
 
 #include "granjump/core/atomic_file.h"
 #include "granjump/core/errors.h"
 
 namespace granjump {
+
+int default_replicates(SamplingMethod m) { return m == SamplingMethod::qmc ? 8 : 16; }
 
 void apply_spec_defaults(const SweepSpec& spec, SweepSettings& s, const std::vector<std::string>& cli) {
   auto from_cli = [&](const char* name) { return std::find(cli.begin(), cli.end(), name) != cli.end(); };
@@ -25,6 +28,7 @@ void apply_spec_defaults(const SweepSpec& spec, SweepSettings& s, const std::vec
   if (spec.samples && !from_cli("samples")) s.sampling.samples = *spec.samples;
   if (spec.seed && !from_cli("seed")) s.sampling.seed = *spec.seed;
   if (spec.replicates && !from_cli("replicates")) s.sampling.replicates = *spec.replicates;
+  if (!from_cli("replicates") && !spec.replicates) s.sampling.replicates = default_replicates(s.sampling.method);
   if (spec.quantiles && !from_cli("quantiles")) s.quantiles = *spec.quantiles;
   if (spec.confidence && !from_cli("confidence")) s.confidence = *spec.confidence;
   if (spec.dam_height_m && !from_cli("dam-height")) s.dam_height_m = spec.dam_height_m;
@@ -243,7 +247,29 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepSettings& settings, cons
   r.samples = settings.sampling.samples;
 
   const auto t0 = Clock::now();
-  r.table = draw_and_evaluate(model.marginals(), model.rank_correlation(), model, settings.sampling,
+  SamplingOptions sampling = settings.sampling;
+  if (sampling.method == SamplingMethod::qmc && settings.qmc_importance_order && r.uncertain.size() > 1 &&
+      sampling.qmc_coordinates.empty()) {
+    // A pilot Saltelli design (qmc, its own seed streams) ranks the inputs by total Sobol index of the
+    // required height; ties keep the spec order. Deterministic for a seed, whatever the thread count.
+    SamplingOptions pilot = sampling;
+    pilot.samples = std::max<std::size_t>(settings.qmc_pilot_rows, 2 * static_cast<std::size_t>(pilot.replicates));
+    const SensitivityResult sr = sobol_indices(model.marginals(), model, static_cast<std::size_t>(SweepOutput::required_height_m),
+                                               pilot, 10, settings.confidence);
+    std::vector<std::size_t> order(r.uncertain.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    if (sr.rows_used > 0)
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t a, std::size_t b) { return sr.indices[a].total > sr.indices[b].total; });
+    sampling.qmc_coordinates.assign(order.size(), 0);
+    for (std::size_t c = 0; c < order.size(); ++c) sampling.qmc_coordinates[order[c]] = c;
+  }
+  if (sampling.method == SamplingMethod::qmc) {
+    r.qmc_coordinate_keys.assign(r.uncertain.size(), "");
+    for (std::size_t j = 0; j < r.uncertain.size(); ++j)
+      r.qmc_coordinate_keys[sampling.qmc_coordinates.empty() ? j : sampling.qmc_coordinates[j]] = r.uncertain[j].key;
+  }
+  r.table = draw_and_evaluate(model.marginals(), model.rank_correlation(), model, sampling,
                               settings.keep_inputs, progress);
   r.seconds_sampling = seconds_since(t0);
 
@@ -323,6 +349,10 @@ std::string method_line(const SweepResult& r) {
   if (o.method == SamplingMethod::qmc)
     m += o.sequence == QmcSequence::sobol ? " (Sobol, linear matrix scramble + digital shift)" : " (Halton, random shift)";
   if (o.method != SamplingMethod::mc) m += fmt::format(", {} replicates", o.replicates);
+  if (!r.qmc_coordinate_keys.empty()) {
+    m += r.settings.qmc_importance_order ? "; coordinates by importance:" : "; coordinates in spec order:";
+    for (std::size_t c = 0; c < r.qmc_coordinate_keys.size(); ++c) m += fmt::format("{}{}", c ? ", " : " ", r.qmc_coordinate_keys[c]);
+  }
   return m;
 }
 
@@ -390,6 +420,7 @@ std::string SweepResult::to_json() const {
   j["method"] = to_string(settings.sampling.method);
   if (settings.sampling.method == SamplingMethod::qmc) j["sequence"] = to_string(settings.sampling.sequence);
   if (settings.sampling.method != SamplingMethod::mc) j["replicates"] = settings.sampling.replicates;
+  if (!qmc_coordinate_keys.empty()) j["qmc_coordinates"] = qmc_coordinate_keys;
   j["samples"] = samples;
   j["seed"] = settings.sampling.seed;
   j["threads"] = threads;

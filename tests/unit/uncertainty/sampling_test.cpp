@@ -242,3 +242,25 @@ TEST(Sensitivity, IshigamiIndicesMatchTheirAnalyticValues) {
     EXPECT_NEAR(r.indices[i].total, st[i], 0.03) << "ST" << i;
   }
 }
+
+TEST(Sampling, QmcCopulaLeavesTheFirstCoordinateColumnUntouched) {
+  // The Gaussian copula of qmc rotates the scores of the later columns only: the column on the lowest
+  // sequence coordinate keeps its net values bit for bit, the other one is changed.
+  const std::vector<Distribution> m{Distribution::normal(0, 1), Distribution::normal(0, 1)};
+  Eigen::MatrixXd rc = Eigen::MatrixXd::Identity(2, 2);
+  rc(0, 1) = rc(1, 0) = 0.5;
+  const LinearModel model({1, 1});
+  for (std::vector<std::size_t> order : {std::vector<std::size_t>{0, 1}, std::vector<std::size_t>{1, 0}}) {
+    SamplingOptions o = options(SamplingMethod::qmc, 4096);
+    o.qmc_coordinates = order;
+    const auto free = draw_and_evaluate(m, Eigen::MatrixXd(), model, o, true);
+    const auto corr = draw_and_evaluate(m, rc, model, o, true);
+    const std::size_t first = order[0] == 0 ? 0 : 1, second = 1 - first;
+    EXPECT_EQ(free.inputs[first], corr.inputs[first]);
+    EXPECT_NE(free.inputs[second], corr.inputs[second]);
+    EXPECT_NEAR(spearman(corr.inputs[0], corr.inputs[1]), 0.5, 0.03);
+  }
+  SamplingOptions bad = options(SamplingMethod::qmc, 4096);
+  bad.qmc_coordinates = {0, 0};
+  EXPECT_THROW(draw_and_evaluate(m, rc, model, bad, false), InputError);
+}

@@ -226,3 +226,17 @@ TEST(Sweep, ReportsNameUnitsIntervalsAndCauses) {
   EXPECT_NEAR(j["sobol_required_height"]["indices"]["u"]["total"].get<double>(), 1.0, 0.05);
   EXPECT_NE(r.to_csv().find("required_height_m,quantile,0.95,"), std::string::npos);
 }
+
+TEST(Sweep, QmcGivesTheFirstCoordinateToTheMostImportantInput) {
+  // The catching-dam example: u carries most of the variance of the required height (its total Sobol
+  // index is about 0.8, every other input's below 0.15), so the pilot must put it first; with the
+  // importance order off, the coordinates follow the spec.
+  const SweepSpec spec = read_sweep_spec(std::filesystem::path(GRANJUMP_SOURCE_DIR) / "examples" / "sweep-catching-dam.toml");
+  SweepSettings s = settings(SamplingMethod::qmc, 4096);
+  const SweepResult r = run_sweep(spec, s);
+  ASSERT_EQ(r.qmc_coordinate_keys.size(), r.uncertain.size());
+  EXPECT_EQ(r.qmc_coordinate_keys.front(), "u");
+  s.qmc_importance_order = false;
+  const SweepResult p = run_sweep(spec, s);
+  for (std::size_t j = 0; j < p.uncertain.size(); ++j) EXPECT_EQ(p.qmc_coordinate_keys[j], p.uncertain[j].key);
+}

@@ -9,7 +9,9 @@
 //   lhs: R replicates, each a Latin hypercube of ~N/R points (gsl_ran_shuffle per column).
 //   qmc: R replicates of the first ~N/R points of GSL's Sobol (random linear matrix scramble + digital
 //        shift, fresh per replicate)
-//        or Halton (Cranley-Patterson random shift) sequence.
+//        or Halton (Cranley-Patterson random shift) sequence; inputs may be mapped to coordinates in
+//        order of importance (SamplingOptions::qmc_coordinates); rank correlation by a Gaussian copula
+//        (gaussian_copula), which keeps the net's structure, where mc and lhs use Iman-Conover.
 // This file knows nothing of dams: a SweepModel maps input vectors to outputs.
 #pragma once
 
@@ -43,6 +45,10 @@ struct SamplingOptions {
   std::uint64_t seed = 1;
   int replicates = 16;  // lhs and qmc: independent randomisations (their spread gives the intervals)
   int threads = 0;      // 0: all cores (OpenMP default)
+  // qmc: qmc_coordinates[j] = the coordinate of the sequence that input column j takes (a permutation
+  // of 0..d-1; empty: column j takes coordinate j). The first coordinates of Sobol/Halton have the
+  // best low-dimensional projections, so the most important inputs should take them.
+  std::vector<std::size_t> qmc_coordinates;
   // Throws InputError on N < 2 replicates' worth of samples, replicates < 2, etc.
   void validate() const;
 };
@@ -56,6 +62,8 @@ class UnitSampler {
   std::size_t group_offset(std::size_t g) const { return offsets_[g]; }
   std::size_t group_size(std::size_t g) const { return offsets_[g + 1] - offsets_[g]; }
   const std::vector<std::size_t>& offsets() const { return offsets_; }
+  // qmc: the sequence coordinate input column j takes (options.qmc_coordinates, or j).
+  std::size_t coordinate(std::size_t j) const { return options_.qmc_coordinates.empty() ? j : options_.qmc_coordinates[j]; }
   // Fills u[j * n + i] (column j, row i; n = group_size(g)) with the group's points in (0, 1).
   void fill(std::size_t g, double* u) const;
 
@@ -78,6 +86,16 @@ double normal_score_correlation(double rank_correlation);
 // hypercube's strata). Eigen's LLT gives the Cholesky factors. Throws InputError if not positive definite.
 void iman_conover(double* u, std::size_t n, const std::vector<std::size_t>& cols,
                   const Eigen::MatrixXd& score_correlation, std::uint64_t seed, std::size_t group);
+
+// The rank correlation of a qmc design as a Gaussian copula (Iman-Conover's re-pairing of rows would
+// break the net): per row, z = Phi^-1(u) of the columns `cols` (listed in the order of their sequence
+// coordinates, most important first), z <- L z with L the Cholesky factor of `score_correlation`
+// (ordered like `cols`), u <- Phi(z). The first column keeps its values exactly (L00 = 1), so it stays
+// a one-dimensional function of its own coordinate; every marginal stays uniform and the pairs get the
+// Spearman correlation rho_s exactly in expectation (score correlation 2 sin(pi rho_s / 6)).
+// Throws InputError if the matrix is not positive definite.
+void gaussian_copula(double* u, std::size_t n, const std::vector<std::size_t>& cols,
+                     const Eigen::MatrixXd& score_correlation);
 
 // A model evaluated on blocks of samples: inputs[j][i] is input j of sample i (physical units),
 // outputs[k][i] receives output k; status[i] = 0 for a valid sample, else a model-defined cause code.

@@ -108,6 +108,10 @@ struct SweepSettings {
   std::vector<double> quantiles{0.05, 0.5, 0.95, 0.99};
   double confidence = 0.95;
   std::optional<double> dam_height_m;
+  // qmc: give the first sequence coordinates to the inputs with the largest total Sobol index of the
+  // required height, from a pilot Saltelli design of qmc_pilot_rows base rows (false: spec order).
+  bool qmc_importance_order = true;
+  std::size_t qmc_pilot_rows = 1024;
   bool sensitivity = false;
   std::size_t sensitivity_samples = 32768;  // base rows N of the Saltelli design, N (d + 2) evaluations
   int bootstrap = 200;
@@ -117,6 +121,11 @@ struct SweepSettings {
 
 // Applies the spec's [sweep] values to the settings where the command line did not set them.
 // `set_on_command_line` lists the setting names given as flags ("method", "samples", ...).
+// Replicates R of lhs and qmc when neither the command line nor the spec sets them: lhs 16, qmc 8
+// (fewer, larger nets: at 10^5 samples of examples/sweep-catching-dam.toml the q95 error falls by a
+// third from R = 16 to 8; manuals/benchmarks.md). A replicates value of 0 in the settings means this.
+int default_replicates(SamplingMethod m);
+
 void apply_spec_defaults(const SweepSpec& spec, SweepSettings& settings, const std::vector<std::string>& set_on_command_line);
 
 struct QuantileEstimate {
@@ -149,6 +158,8 @@ struct SweepResult {
   std::optional<ProbabilityEstimate> overflow;
   std::optional<SensitivityResult> sensitivity;
   std::vector<std::string> warnings;
+  // qmc: the keys of uncertain() in the order of the sequence coordinates they took (empty otherwise).
+  std::vector<std::string> qmc_coordinate_keys;
   int threads = 1;
   double seconds_sampling = 0, seconds_statistics = 0, seconds_sensitivity = 0;
   SampleTable table;
