@@ -1,31 +1,54 @@
 #!/usr/bin/env bash
-# granjump DEM throughput on the benchmark scene (examples/scenes/uniform-chute-2d.toml) with 1 and 2
-# threads, alternated in one run, REPS repetitions; prints each run, then medians and the 1 -> 2 ratio.
-#   tests/bench/dem_threads.sh [REPS]        (GRANJUMP=path/to/granjump to choose the binary)
+# granjump DEM thread scaling on the benchmark scene (examples/scenes/uniform-chute-2d.toml, 2000 grains,
+# 5000 settling + 20000 timed steps) with 1 and 2 threads. With two binaries (a baseline and a new one) every
+# repetition runs baseline 1 thread, baseline 2 threads, new 1 thread, new 2 threads, interleaved in one run.
+# Prints each run (particle-steps/s of the timed steps, wall and CPU time of the process), then per binary the
+# medians, the 1 -> 2 thread speed-up and the CPU-time efficiency (1-thread CPU / 2-thread CPU: 1 when the
+# second thread does no extra work), and the load average before and after (on a shared machine a 2-thread
+# figure means something only when the other core is idle).
+#   tests/bench/dem_threads.sh [REPS [GRANJUMP [GRANJUMP_NEW]]]   (default REPS 5, GRANJUMP build/app/granjump)
+#   SCENE=path.toml to use another periodic-chute scene.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-gj=${GRANJUMP:-$root/build/app/granjump}
 reps=${1:-5}
-scene=$root/examples/scenes/uniform-chute-2d.toml
-[[ -x $gj ]] || { echo "$0: no granjump at $gj (build it, or set GRANJUMP)" >&2; exit 2; }
+bins=("${2:-${GRANJUMP:-$root/build/app/granjump}}")
+[[ $# -ge 3 ]] && bins+=("$3")
+scene=${SCENE:-$root/examples/scenes/uniform-chute-2d.toml}
+for b in "${bins[@]}"; do
+  [[ -x $b ]] || { echo "$0: no granjump at $b (build it, or pass its path)" >&2; exit 2; }
+done
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for ((r = 1; r <= reps; r++)); do
-  for t in 1 2; do
-    "$gj" simulate --scene "$scene" --threads "$t" --format json --no-progress >"$out/t$t.$r.json"
+  for v in "${!bins[@]}"; do
+    for t in 1 2; do
+      /usr/bin/time -f "%e %U %S" -o "$out/b$v.t$t.$r.time" "${bins[$v]}" simulate --scene "$scene" --threads "$t" \
+        --format json --no-progress >"$out/b$v.t$t.$r.json"
+    done
   done
 done
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
-/usr/bin/python3 - "$out" "$reps" <<'PY'
+/usr/bin/python3 - "$out" "$reps" "${bins[@]}" <<'PY'
 import json, statistics, sys
-out, reps = sys.argv[1], int(sys.argv[2])
-res = {t: [json.load(open(f"{out}/t{t}.{r}.json")) for r in range(1, reps + 1)] for t in (1, 2)}
-for t in (1, 2):
-    for r, j in enumerate(res[t], 1):
-        print(f"threads {t} rep {r}: {j['performance']['particle_steps_per_second']:.4g} particle-steps/s, "
-              f"wall {j['performance']['wall_s']:.3f} s, mean velocity {j['flow']['mean_velocity_m_s']:.5f} m/s")
-med = {t: statistics.median(j['performance']['particle_steps_per_second'] for j in res[t]) for t in (1, 2)}
-print(f"median: 1 thread {med[1]:.4g}, 2 threads {med[2]:.4g} particle-steps/s; speed-up {med[2] / med[1]:.3f}")
+out, reps, bins = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
+names = ["baseline", "new"] if len(bins) == 2 else ["granjump"]
+for v, name in enumerate(names):
+    print(f"{name}: {bins[v]}")
+    med = {}
+    for t in (1, 2):
+        pss, cpu, wall = [], [], []
+        for r in range(1, reps + 1):
+            j = json.load(open(f"{out}/b{v}.t{t}.{r}.json"))
+            w, u, s = map(float, open(f"{out}/b{v}.t{t}.{r}.time").read().split()[-3:])
+            p = j['performance']['particle_steps_per_second']
+            pss.append(p), cpu.append(u + s), wall.append(w)
+            print(f"  threads {t} rep {r}: {p:.4g} particle-steps/s, wall {w:.2f} s, CPU {u + s:.2f} s "
+                  f"(user {u:.2f}, sys {s:.2f}), mean velocity {j['flow']['mean_velocity_m_s']:.9g} m/s")
+        med[t] = (statistics.median(pss), statistics.median(cpu), statistics.median(wall))
+    (p1, c1, w1), (p2, c2, w2) = med[1], med[2]
+    print(f"  median: 1 thread {p1:.4g}, 2 threads {p2:.4g} particle-steps/s; speed-up {p2 / p1:.3f}x "
+          f"(process wall {w1:.2f} s -> {w2:.2f} s: {w1 / w2:.3f}x); CPU {c1:.2f} s -> {c2:.2f} s, "
+          f"efficiency {c1 / c2:.3f}")
 PY
