@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# What two cores give this machine, against what granjump's two threads get (issue 4, thread speed-up).
+# Interleaves, REPS times: one 1-thread run alone; two 1-thread runs at once (independent processes: the
+# machine's ceiling for any 2-thread code, no synchronisation at all); one 2-thread run. Scene
+# examples/scenes/uniform-chute-2d.toml (2000 grains, 5000 + 20000 steps). Prints each rate and the medians:
+#   ceiling = (sum of the two concurrent 1-thread rates) / (1-thread rate alone)
+#   speed-up = (2-thread rate) / (1-thread rate alone)
+#   tests/bench/dem_parallel_ceiling.sh [REPS] [GRANJUMP]
+set -euo pipefail
+reps=${1:-5}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+gj=${2:-$root/build/app/granjump}
+scene=$root/examples/scenes/uniform-chute-2d.toml
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+rate() { "$gj" simulate --scene "$scene" --threads "$1" --format json 2>/dev/null |
+  /usr/bin/python3 -c "import json,sys; print(json.load(sys.stdin)['performance']['particle_steps_per_second'])"; }
+echo "machine: $(nproc) cores; load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+for i in $(seq "$reps"); do
+  a=$(rate 1)
+  rate 1 > "$tmp/p" & q=$(rate 1); wait; p=$(cat "$tmp/p")
+  t=$(rate 2)
+  echo "$a $p $q $t" >> "$tmp/all"
+  printf 'rep %d: alone %.3e | pair %.3e + %.3e | 2 threads %.3e particle-steps/s\n' "$i" "$a" "$p" "$q" "$t"
+done
+/usr/bin/python3 - "$tmp/all" <<'PY'
+import statistics as st, sys
+rows = [list(map(float, l.split())) for l in open(sys.argv[1])]
+alone = st.median(r[0] for r in rows)
+pair = st.median(r[1] + r[2] for r in rows)
+two = st.median(r[3] for r in rows)
+print(f"median: alone {alone:.3e}, two concurrent 1-thread runs {pair:.3e} in all, 2 threads {two:.3e} particle-steps/s")
+print(f"ceiling (two independent processes / one alone): {pair / alone:.3f}x; granjump 2 threads / 1 thread: {two / alone:.3f}x "
+      f"({two / pair:.0%} of the ceiling)")
+PY
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
