@@ -293,12 +293,18 @@ TEST(DemInvariants, TwoDKeepsOffPlaneExactlyZero) {
   EXPECT_GT(wy, 1.0);  // rad/s summed: grains do rotate about y
 }
 
+// 400 grains on a 2 m periodic chute: the scene of the determinism tests.
+Scene small_periodic_chute(int threads) {
+  Scene s;
+  s.init.columns = 40, s.init.rows = 10, s.chute_length_m = 2.0;
+  s.grains.kn_n_m = 2e4;
+  s.run.threads = threads;
+  return s;
+}
+
 TEST(DemInvariants, SameSeedAndThreadsGiveIdenticalRuns) {
   for (int threads : {1, 2}) {
-    Scene s;
-    s.init.columns = 40, s.init.rows = 10, s.chute_length_m = 2.0;
-    s.grains.kn_n_m = 2e4;
-    s.run.threads = threads;
+    const Scene s = small_periodic_chute(threads);
     EngineConfig c = EngineConfig::from_scene(s);
     c.max_overlap_over_d = 0.5;
     Engine a(c, make_lattice_grains(s)), b(c, make_lattice_grains(s));
@@ -315,10 +321,7 @@ TEST(DemInvariants, SameSeedAndThreadsGiveIdenticalRuns) {
 // the run, for one thread and for splits of the grains and rows among 2 and 3 threads.
 TEST(DemInvariants, StepChunkingDoesNotChangeTheRun) {
   for (int threads : {1, 2, 3}) {
-    Scene s;
-    s.init.columns = 40, s.init.rows = 10, s.chute_length_m = 2.0;
-    s.grains.kn_n_m = 2e4;
-    s.run.threads = threads;
+    const Scene s = small_periodic_chute(threads);
     EngineConfig c = EngineConfig::from_scene(s);
     c.max_overlap_over_d = 0.5;
     Engine a(c, make_lattice_grains(s)), b(c, make_lattice_grains(s));
