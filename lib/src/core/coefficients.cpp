@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include "granjump/core/errors.h"
+#include "toml_input.h"
 
 namespace granjump {
 
@@ -39,12 +40,7 @@ bool names_coefficient_file(const std::string& spec) {
 
 Dimension coefficient_file_dimension(const std::string& file) {
   if (!fs::exists(file)) throw InputError(fmt::format("--coefficients '{}': no such coefficient file", file));
-  toml::table t;
-  try {
-    t = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: {}", file, e.source().begin.line, e.source().begin.column, e.description()));
-  }
+  const toml::table t = detail::parse_toml_input(file, "--coefficients");
   const std::string d = t["dim"].value_or(std::string{});
   if (d == "2d") return Dimension::two_d;
   if (d == "3d") return Dimension::three_d;
@@ -59,13 +55,7 @@ ScalingCoefficients load_coefficients(const std::string& spec, Dimension dim) {
   if (!fs::exists(file))
     throw InputError(fmt::format("--coefficients '{}': no such coefficient {} '{}'", spec,
                                  looks_like_file ? "file" : "set, looked for", file.string()));
-  toml::table t;
-  try {
-    t = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: {}", file.string(), e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
+  const toml::table t = detail::parse_toml_input(file, "--coefficients");
   ScalingCoefficients c;
   c.source_file = looks_like_file ? spec : fmt::format("data/coefficients/{}-{}.toml", spec, to_string(dim));
   c.name = t["name"].value_or(std::string{});

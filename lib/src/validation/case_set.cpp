@@ -9,6 +9,7 @@
 #include "granjump/core/errors.h"
 #include "granjump/core/flow.h"
 #include "granjump/dem/scene.h"
+#include "../core/toml_input.h"
 
 namespace granjump {
 
@@ -49,13 +50,7 @@ double number(const toml::table& t, const char* key, const fs::path& file, const
 
 std::vector<ValidationCase> read_case_index(const fs::path& file) {
   if (!fs::exists(file)) throw InputError(fmt::format("case index '{}': no such file", file.string()));
-  toml::table t;
-  try {
-    t = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: {}", file.string(), e.source().begin.line, e.source().begin.column,
-                                 e.description()));
-  }
+  const toml::table t = detail::parse_toml_input(file, "--index");
   if (t["format"].value_or(std::string{}) != "granjump-validation-index-1")
     throw InputError(fmt::format("{}: key 'format' must be \"granjump-validation-index-1\"", file.string()));
   const toml::array* cases = t["case"].as_array();

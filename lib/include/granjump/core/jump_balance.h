@@ -47,9 +47,9 @@ BalanceSolution solve_augmented_belanger(const BalanceInput& in) noexcept;
 // supercritical every smaller one is too). Newton from an upper bound of the positive roots,
 // U = (B + sqrt(B^2 + 4C))/2 with -B, -C the negative parts of the monic a2, a1 (a0 > 0 only raises
 // P for H > 0), by Halley steps while every iterate stays right of the inflection point -a2/(3 a3),
-// where P is convex and P' increasing: a root there with P' > 0 is certainly the largest. Returns status ok with height_ratio, residual_relative (same
-// 1e-12 bound), condition_number and downstream_froude_sq, but real_root_count = 0 and no
-// real_roots. Whenever that path cannot conclude ok (no bound, an iterate left of the inflection,
+// where P is convex and P' increasing: a root there with P' > 0 is certainly the largest. Returns
+// status ok with height_ratio, residual_relative (same 1e-12 bound), condition_number and
+// downstream_froude_sq, but real_root_count = 0 and no real_roots. Whenever that path cannot conclude ok (no bound, an iterate left of the inflection,
 // P' <= 0, residual above the bound, H <= 1, supercritical) it returns solve_augmented_belanger(in),
 // so the status and the root are those of the general solver.
 BalanceSolution solve_augmented_belanger_largest(const BalanceInput& in) noexcept;
