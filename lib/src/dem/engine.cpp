@@ -155,7 +155,7 @@ class Engine::Impl {
   }
 
   template <int D, bool PX, bool FR> void rebuild();
-  template <int D, bool PX, bool FR, bool BUD> void forces(bool kick = false);
+  template <int D, bool PX, bool FR, bool BUD> void forces();
   // The pieces of a step, run by every thread t of a parallel region (a barrier between consecutive pieces):
   template <int D, bool PX, bool FR, bool BUD> void pair_pass(int t);  // grain-grain contacts of t's rows
   template <int D, bool PX, bool FR, bool BUD> void grain_pass(int t, bool kick);  // sums, walls, gravity, kick
@@ -687,14 +687,14 @@ template <bool BUD> void Engine::Impl::finish_forces() {
 }
 
 // One force evaluation on its own (before the first step, after plates or grains changed).
-template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces(bool kick) {
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
   if (row_contacts.size() != g.size()) row_contacts.assign(g.size(), 0);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     pair_pass<D, PX, FR, BUD>(t);
 #pragma omp barrier
-    grain_pass<D, PX, FR, BUD>(t, kick);
+    grain_pass<D, PX, FR, BUD>(t, false);  // no kick: the forces of the current positions only
   }
   finish_forces<BUD>();
 }
