@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -45,6 +46,10 @@ inline W2 cross_nf(V<2> n, V<2> f) { return {n.z * f.x - n.x * f.z}; }
 inline V<3> cross_nf(V<3> n, V<3> f) { return cross(n, f); }
 
 constexpr int max_threads = 256;
+// Work blocks of 2+ thread runs: about this many grains each (8-grain aligned), at most max_blocks; their number
+// depends on the grain count only, so runs with 2, 3, ... threads give identical results.
+constexpr std::size_t block_grains = 128;
+constexpr int max_blocks = 32;
 // Energy blow-up guard: the kinetic energy may exceed the energy the grains can have got (released potential
 // energy + kinetic energy at start or insertion, energy conservation with dissipative contacts) only by this
 // factor, which covers the initial elastic energy and the work of moving plates.
@@ -77,8 +82,12 @@ class Engine::Impl {
   double beta_fac = 0;  // (-ln e)/sqrt(pi^2 + ln^2 e)
   double gx = 0, gz = 0;
   int threads = 1;
-  // forces: per thread, per component (fx, fy, fz, tx, ty, tz), size N each
-  std::vector<std::vector<double>> buf[max_threads];
+  // Work blocks (see run()): block b owns the rows and grains [blk[b], blk[b+1]). One thread: one block, the
+  // whole list. 2+ threads: nblk blocks (by the grain count), handed to whichever thread is free.
+  int nblk = 1;
+  bool multi = false;  // threads > 1
+  // forces: per block, per component (fx, fy, fz, tx, ty, tz), size N each
+  std::vector<std::vector<double>> buf[max_blocks];
   std::vector<double> fx, fy, fz, tx, ty, tz;
   std::vector<double> dispx, dispy, dispz;
   std::vector<double> imgx;  // periodic images crossed along x (for the potential energy in --check)
@@ -86,7 +95,14 @@ class Engine::Impl {
   std::vector<std::size_t> row_start;
   std::vector<int> nbr;
   std::vector<double> hx, hy, hz;  // tangential history per pair entry
-  std::vector<std::size_t> row_split;  // thread t handles rows [row_split[t], row_split[t+1])
+  std::vector<std::size_t> blk;  // block b: rows and grains [blk[b], blk[b+1])
+  // block claims of the current phase (epoch stamps, one cache line each): a block is done by the thread whose
+  // exchange first writes the phase's epoch
+  struct alignas(64) Claim {
+    std::atomic<long> epoch{-1};
+  };
+  Claim claim[max_blocks];
+  long epoch = 0;  // phases handed out so far (every thread counts the same phases)
   // base and plate history per grain (3 comps each; 2-D uses x, z)
   std::vector<double> bhx, bhy, bhz;
   std::vector<Plate> plates;
@@ -99,8 +115,8 @@ class Engine::Impl {
   EngineStats stats;
   bool budget_on = false;
   Budget bud;
-  // Per-thread partial results of one step, combined in thread order (so a run depends only on the seed and the
-  // thread count), each on its own cache lines (no false sharing between the threads).
+  // Per-block partial results of one step, combined in block order (so a run depends only on the seed and the
+  // block count), each on its own cache lines (no false sharing between the threads).
   struct alignas(64) Part {
     double max_ov = 0, diss = 0;   // largest overlap [m]; dashpot + slip work [J] (budget)
     std::int64_t worst_id = -1;    // grain of the largest overlap
@@ -108,17 +124,24 @@ class Engine::Impl {
     double sum[3] = {};            // drift: sums of the displacements since the last rebuild [m]
     double v2 = 0;                 // drift: largest v^2 [m^2/s^2]
     double dev = 0;                // drift: largest squared deviation from the mean displacement [m^2]
+    double lo[3] = {}, hi[3] = {};  // drift (2+ threads): bounding box of the displacements since the rebuild [m]
     bool bad = false;              // drift: a z outside [-d, z_lost], a NaN or inf
   };
-  Part part[max_threads];
-  std::vector<ContactRecord> records[max_threads];
+  Part part[max_blocks];
+  std::vector<ContactRecord> records[max_blocks];
   std::vector<int> row_contacts;  // contacts per neighbour-list row at the last force pass (work split)
-  // touched[t][c]: thread t's rows can add to grains of chunk c (grains [8c, 8c + 8), one cache line of a force
-  // buffer); t zeroes and the grain pass sums only those chunks of t's buffers, so no cache line of a buffer
-  // moves between the cores without need. One thread: every chunk.
+  // Block b's rows can add to grains of chunk c (grains [8c, 8c + 8), one cache line of a force buffer):
+  // c in block_chunks[b] and b in chunk_blocks of c (CSR, blocks in increasing order). A block zeroes, and the
+  // grain pass sums, only those chunks of its buffers, so no cache line of a buffer moves between the cores
+  // without need. One block: every chunk.
   static constexpr int chunk_shift = 3;
-  std::vector<std::uint8_t> touched[max_threads];
+  std::vector<std::size_t> bc_start, cb_start;
+  std::vector<std::uint32_t> block_chunks, chunk_blocks;
   void mark_touched();
+  // Run f(b) for the blocks of one phase (epoch ep) that thread t claims: first its own share of the blocks
+  // [nblk t / T, nblk (t + 1) / T) in order (the same blocks every step: their data stays in t's cache), then
+  // other threads' blocks from the end of their share (dynamic balancing). Each block is done exactly once.
+  template <class F> void for_blocks(int t, long ep, F&& f);
   long error_step = -1;
   std::string error;
   // Energy blow-up guard (check_state): energy_cap = KE + rotational + potential energy [J] of the grains at
@@ -142,10 +165,8 @@ class Engine::Impl {
     for (auto& p : phx) p.resize(n, 0.0);
     for (auto& p : phy) p.resize(n, 0.0);
     for (auto& p : phz) p.resize(n, 0.0);
-    for (int t = 0; t < threads; ++t) {
-      buf[t].resize(6);
-      for (auto& b : buf[t]) b.assign(n, 0.0);
-    }
+    buf[0].resize(6);
+    for (auto& b : buf[0]) b.assign(n, 0.0);
   }
 
   double wrap(double v, double L) const {
@@ -157,13 +178,14 @@ class Engine::Impl {
   template <int D, bool PX, bool FR> void rebuild();
   template <int D, bool PX, bool FR, bool BUD> void forces();
   // The pieces of a step, run by every thread t of a parallel region (a barrier between consecutive pieces):
-  template <int D, bool PX, bool FR, bool BUD> void pair_pass(int t);  // grain-grain contacts of t's rows
-  template <int D, bool PX, bool FR, bool BUD> void grain_pass(int t, bool kick);  // sums, walls, gravity, kick
-  template <int D, bool PX> void drift_pass(int t);  // first half kick, drift, guard data, displacement sums
-  template <int D> void deviation_pass(int t);       // largest deviation from the mean displacement
+  // (each of block b: its rows, its grains)
+  template <int D, bool PX, bool FR, bool BUD> void pair_pass(int b);  // grain-grain contacts of b's rows
+  template <int D, bool PX, bool FR, bool BUD> void grain_pass(int b, bool kick);  // sums, walls, gravity, kick
+  // first half kick, drift, guard data, displacement sums (and with BOX their bounding box)
+  template <int D, bool PX, bool BOX> void drift_pass(int b);
+  template <int D> void deviation_pass();            // 1 thread: largest deviation from the mean displacement
   template <bool BUD> void finish_forces();          // combine the force passes' partial results (one thread)
   bool overlap_exceeded() const;                     // the largest overlap of the last force pass > the limit
-  std::size_t grain_lo(int t) const { return g.size() * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); }
   template <int D, bool PX, bool FR, bool BUD> void run(long n);
   void check_state(long step_index);
   double grain_energy(std::size_t i) const;  // 1/2 m v^2 + 1/2 I w^2 + potential_energy(i) of grain i [J]
@@ -377,12 +399,19 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
           if constexpr (D == 3) hy[k] = h1;
         }
   }
-  // Split the rows among the threads with equal work: a list entry costs 1, a contact (at the last force pass,
-  // the same grain index) 3 more. Only the split depends on it, so a run still depends only on the seed and the
-  // thread count; with one thread there is nothing to split.
-  row_split.assign(threads + 1, n);
-  row_split[0] = 0;
-  if (threads > 1) {
+  // Blocks: one thread, one block (the whole list). 2+ threads: nblk blocks by the grain count, split with equal
+  // work: a list entry costs 1, a contact (at the last force pass, the same grain index) 3 more; boundaries on
+  // 8-grain chunks (no cache line of the grain arrays is shared by two blocks). Only the split depends on it, so a
+  // run depends only on the seed and (1 thread or not) the grain count.
+  multi = threads > 1;
+  nblk = multi ? static_cast<int>(std::clamp<std::size_t>((n + block_grains - 1) / block_grains, 1, max_blocks)) : 1;
+  blk.assign(static_cast<std::size_t>(nblk) + 1, n);
+  blk[0] = 0;
+  for (int b = 0; b < nblk; ++b) {  // force buffers of every block
+    buf[b].resize(6);
+    for (auto& v : buf[b]) v.resize(n, 0.0);
+  }
+  if (nblk > 1) {
     std::vector<int> nc(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
       const long o = old_of.empty() ? static_cast<long>(i) : old_of[i];
@@ -391,10 +420,11 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
     std::vector<std::size_t> cum(n + 1, 0);
     for (std::size_t i = 0; i < n; ++i) cum[i + 1] = cum[i] + (row_start[i + 1] - row_start[i]) + 3 * static_cast<std::size_t>(nc[i]);
     std::size_t i = 0;
-    for (int t = 1; t < threads; ++t) {
-      const std::size_t target = cum[n] * t / threads;
+    for (int b = 1; b < nblk; ++b) {
+      const std::size_t target = cum[n] * static_cast<std::size_t>(b) / static_cast<std::size_t>(nblk);
       while (i < n && cum[i] < target) ++i;
-      row_split[t] = i;
+      const std::size_t chunk = std::size_t{1} << chunk_shift;
+      blk[b] = std::max(blk[b - 1], std::min(n, (i + chunk / 2) / chunk * chunk));  // nearest chunk boundary
     }
   }
   row_contacts.assign(n, 0);
@@ -406,41 +436,73 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
 
 void Engine::Impl::mark_touched() {
   const std::size_t n = g.size(), nchunk = (n >> chunk_shift) + 1;
-  for (int t = 0; t < threads; ++t) {
-    auto& m = touched[t];
-    m.assign(nchunk, threads == 1 ? 1 : 0);
-    if (threads == 1) continue;
-    for (std::size_t i = row_split[t]; i < row_split[t + 1]; ++i) {
-      if (row_start[i + 1] == row_start[i]) continue;
-      m[i >> chunk_shift] = 1;
-      for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) m[static_cast<std::size_t>(nbr[k]) >> chunk_shift] = 1;
+  std::vector<std::uint8_t> m(nchunk);
+  std::vector<std::vector<std::uint32_t>> of_chunk(nchunk);
+  bc_start.assign(1, 0);
+  block_chunks.clear();
+  for (int b = 0; b < nblk; ++b) {
+    m.assign(nchunk, nblk == 1 ? 1 : 0);
+    if (nblk > 1)
+      for (std::size_t i = blk[b]; i < blk[b + 1]; ++i) {
+        if (row_start[i + 1] == row_start[i]) continue;
+        m[i >> chunk_shift] = 1;
+        for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) m[static_cast<std::size_t>(nbr[k]) >> chunk_shift] = 1;
+      }
+    for (std::size_t c = 0; c < nchunk; ++c)
+      if (m[c]) block_chunks.push_back(static_cast<std::uint32_t>(c)), of_chunk[c].push_back(static_cast<std::uint32_t>(b));
+    bc_start.push_back(block_chunks.size());
+  }
+  cb_start.assign(1, 0);
+  chunk_blocks.clear();
+  for (const auto& v : of_chunk) {
+    chunk_blocks.insert(chunk_blocks.end(), v.begin(), v.end());
+    cb_start.push_back(chunk_blocks.size());
+  }
+}
+
+template <class F> void Engine::Impl::for_blocks(int t, long ep, F&& f) {
+  if (!multi) {
+    if (t == 0) f(0);
+    return;
+  }
+  const int T = threads, B = nblk;
+  auto take = [&](int b) {
+    return claim[b].epoch.load(std::memory_order_relaxed) != ep &&
+           claim[b].epoch.exchange(ep, std::memory_order_relaxed) != ep;
+  };
+  for (int b = B * t / T, e = B * (t + 1) / T; b < e; ++b)
+    if (take(b)) f(b);
+  for (int k = 1; k < T; ++k) {  // help the others: their last blocks first, until one is taken
+    const int u = (t + k) % T;
+    for (int b = B * (u + 1) / T - 1, s = B * u / T; b >= s; --b) {
+      if (!take(b)) break;
+      f(b);
     }
   }
 }
 
 // ---- forces -----------------------------------------------------------------------------------------
-// Grain-grain contacts of thread t's rows into t's own force buffers (each pair once; forces on both grains).
-template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int t) {
+// Grain-grain contacts of block b's rows into b's own force buffers (each pair once; forces on both grains).
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int b) {
   const double Lx = cfg.length_x_m, Ly = cfg.width_y_m;
   const double dt = cfg.dt_s;
   const bool fixed_k = cfg.grains.kn_n_m > 0;
   const double kn_fixed = cfg.grains.kn_n_m, E = cfg.grains.E_pa;
   const double ktk = cfg.grains.kt_over_kn, mu = cfg.grains.mu;
   const double bf = beta_fac;
-  auto& B = buf[t];
+  auto& B = buf[b];
   double* bfx = B[0].data();
   double* bfy = B[1].data();
   double* bfz = B[2].data();
   double* btx = B[3].data();
   double* bty = B[4].data();
   double* btz = B[5].data();
-  {  // zero the chunks this thread's rows touch
+  {  // zero the chunks this block's rows touch
     const std::size_t n = g.size();
-    const auto& m = touched[t];
-    for (std::size_t c = 0; c < m.size(); ++c) {
-      if (!m[c]) continue;
-      const std::size_t a = c << chunk_shift, b = std::min(n, a + (std::size_t{1} << chunk_shift));
-      for (std::size_t i = a; i < b; ++i) {
+    for (std::size_t k = bc_start[b]; k < bc_start[b + 1]; ++k) {
+      const std::size_t c = block_chunks[k];
+      const std::size_t a = c << chunk_shift, e = std::min(n, a + (std::size_t{1} << chunk_shift));
+      for (std::size_t i = a; i < e; ++i) {
         bfx[i] = 0, bfz[i] = 0, bty[i] = 0;
         if constexpr (D == 3) bfy[i] = 0, btx[i] = 0, btz[i] = 0;
       }
@@ -448,7 +510,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int t)
   }
   double max_ov = 0, diss = 0;
   std::int64_t worst_id = -1;
-  if constexpr (BUD) records[t].clear();
+  if constexpr (BUD) records[b].clear();
   std::size_t ncontact = 0;
   const double* X = g.x.data();
   const double* Y = g.y.data();
@@ -481,7 +543,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int t)
     if constexpr (D == 2) bty[i] += w.y;
     else btx[i] += w.x, bty[i] += w.y, btz[i] += w.z;
   };
-  for (std::size_t i = row_split[t]; i < row_split[t + 1]; ++i) {
+  for (std::size_t i = blk[b]; i < blk[b + 1]; ++i) {
     const V<D> pi_ = pos(i);
     const double ri = R[i];
     const std::size_t nc_before = ncontact;
@@ -538,7 +600,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int t)
         }
         hx[k] = xi.x, hz[k] = xi.z;
         if constexpr (D == 3) hy[k] = xi.y;
-        if constexpr (BUD) records[t].push_back({g.id[i], g.id[j], fn, std::sqrt(dot(Ft, Ft)), mu});
+        if constexpr (BUD) records[b].push_back({g.id[i], g.id[j], fn, std::sqrt(dot(Ft, Ft)), mu});
         F = F + Ft;
         const W<D> tq = cross_nf(nrm, Ft);
         add_t(i, (-ri) * tq);
@@ -549,23 +611,22 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int t)
     }
     row_nc[i] = static_cast<int>(ncontact - nc_before);
   }
-  Part& P = part[t];
+  Part& P = part[b];
   P.max_ov = max_ov, P.worst_id = worst_id, P.diss = diss, P.contacts = ncontact;
 }
 
-// Grains of thread t's block (after every pair_pass): the buffers summed in thread order, then walls and
-// gravity (per grain: deterministic), and with `kick` the second half kick of velocity Verlet.
-template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int t, bool kick) {
+// Grains of block b (after every pair_pass): the buffers summed in block order, then walls and gravity (per
+// grain: deterministic), and with `kick` the second half kick of velocity Verlet.
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int b, bool kick) {
   const double hdt = 0.5 * cfg.dt_s;
   const double dt = cfg.dt_s;
   const bool fixed_k = cfg.grains.kn_n_m > 0;
   const double kn_fixed = cfg.grains.kn_n_m, E = cfg.grains.E_pa;
   const double ktk = cfg.grains.kt_over_kn, mu_b = cfg.mu_b, mu_w = cfg.mu_w;
   const double bf = beta_fac;
-  const int T = threads;
   const std::size_t np = plates.size();
-  Part& P = part[t];
-  double max_ov = P.max_ov, diss = P.diss;  // continued from this thread's pair pass
+  Part& P = part[b];
+  double max_ov = P.max_ov, diss = P.diss;  // continued from this block's pair pass
   std::int64_t worst_id = P.worst_id;
   const double* X = g.x.data();
   const double* Z = g.z.data();
@@ -584,13 +645,14 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int t
     if constexpr (D == 2) return W2{WY[i]};
     else return V<3>{WX[i], WY[i], WZ[i]};
   };
-  const std::size_t lo = grain_lo(t), hi = grain_lo(t + 1);
+  const std::size_t lo = blk[b], hi = blk[b + 1];
   for (std::size_t i = lo; i < hi; ++i) {
     double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-    for (int u = 0; u < T; ++u) {
-      if (!touched[u][i >> chunk_shift]) continue;  // u's rows never add to this grain: its buffer holds 0
-      sx += buf[u][0][i], sz += buf[u][2][i], qy += buf[u][4][i];
-      if constexpr (D == 3) sy += buf[u][1][i], qx += buf[u][3][i], qz += buf[u][5][i];
+    const std::size_t c = i >> chunk_shift;
+    for (std::size_t k = cb_start[c]; k < cb_start[c + 1]; ++k) {  // the blocks whose rows add to this chunk
+      const auto& bu = buf[chunk_blocks[k]];
+      sx += bu[0][i], sz += bu[2][i], qy += bu[4][i];
+      if constexpr (D == 3) sy += bu[1][i], qx += bu[3][i], qz += bu[5][i];
     }
     const double m = mass[i], ri = R[i];
     sx += m * gx, sz += m * gz;  // gravity in the chute frame
@@ -621,7 +683,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int t
       }
       h0 = xi.x, h2 = xi.z;
       if constexpr (D == 3) h1 = xi.y;
-      if constexpr (BUD) records[t].push_back({g.id[i], wall_id, fn, std::sqrt(dot(Ft, Ft)), mu_wall});
+      if constexpr (BUD) records[b].push_back({g.id[i], wall_id, fn, std::sqrt(dot(Ft, Ft)), mu_wall});
       F = F + Ft;
       const W<D> tq = (-ri) * cross_nf(nrm, Ft);
       sx += F.x, sz += F.z;
@@ -663,7 +725,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int t
 
 bool Engine::Impl::overlap_exceeded() const {
   double mo = 0;
-  for (int t = 0; t < threads; ++t) mo = std::max(mo, part[t].max_ov);
+  for (int b = 0; b < nblk; ++b) mo = std::max(mo, part[b].max_ov);
   return mo / cfg.grains.d_m > cfg.max_overlap_over_d;
 }
 
@@ -671,10 +733,10 @@ template <bool BUD> void Engine::Impl::finish_forces() {
   double mo = 0;
   std::size_t nc = 0;
   std::int64_t worst = -1;
-  for (int t = 0; t < threads; ++t) {
-    if (part[t].max_ov > mo) mo = part[t].max_ov, worst = part[t].worst_id;
-    nc += part[t].contacts;
-    if constexpr (BUD) bud.dissipated_j += part[t].diss;
+  for (int b = 0; b < nblk; ++b) {
+    if (part[b].max_ov > mo) mo = part[b].max_ov, worst = part[b].worst_id;
+    nc += part[b].contacts;
+    if constexpr (BUD) bud.dissipated_j += part[b].diss;
   }
   const double ov = mo / cfg.grains.d_m;
   stats.max_overlap_over_d = std::max(stats.max_overlap_over_d, ov);
@@ -689,13 +751,16 @@ template <bool BUD> void Engine::Impl::finish_forces() {
 // One force evaluation on its own (before the first step, after plates or grains changed).
 template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
   if (row_contacts.size() != g.size()) row_contacts.assign(g.size(), 0);
+  const long ep0 = epoch;
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    pair_pass<D, PX, FR, BUD>(t);
+    for_blocks(t, ep0, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
 #pragma omp barrier
-    grain_pass<D, PX, FR, BUD>(t, false);  // no kick: the forces of the current positions only
+    // no kick: the forces of the current positions only
+    for_blocks(t, ep0 + 1, [&](int b) { grain_pass<D, PX, FR, BUD>(b, false); });
   }
+  epoch = ep0 + 2;
   finish_forces<BUD>();
 }
 
@@ -723,14 +788,14 @@ void Engine::Impl::check_state(long step_index) {
     throw_energy(step_index, ke, energy_blowup_factor * energy_avail_last, fastest, "kinetic energy");
 }
 
-// First half kick and drift of thread t's grains (velocity Verlet, as LAMMPS fix nve/sphere), with the guard
+// First half kick and drift of block b's grains (velocity Verlet, as LAMMPS fix nve/sphere), with the guard
 // data folded in branch-free (largest v^2; bad = a z outside [-d, z_lost] or a v^2 that is not finite) and the
-// sums of the displacements since the last rebuild.
-template <int D, bool PX> void Engine::Impl::drift_pass(int t) {
+// sums of the displacements since the last rebuild (with BOX: also their bounding box).
+template <int D, bool PX, bool BOX> void Engine::Impl::drift_pass(int b) {
   const double dt = cfg.dt_s, h = 0.5 * cfg.dt_s;
   const double z_lo = -cfg.grains.d_m, z_hi = cfg.z_lost_m;  // lost-grain bounds [m] (as check_state)
   const double v2_inf = std::numeric_limits<double>::infinity();
-  const std::size_t lo = grain_lo(t), hi = grain_lo(t + 1);
+  const std::size_t lo = blk[b], hi = blk[b + 1];
   double* X = g.x.data();
   double* Y = g.y.data();
   double* Z = g.z.data();
@@ -738,6 +803,8 @@ template <int D, bool PX> void Engine::Impl::drift_pass(int t) {
   double* VY = g.vy.data();
   double* VZ = g.vz.data();
   double sdx = 0, sdy = 0, sdz = 0;
+  const double inf = std::numeric_limits<double>::infinity();
+  double lx = inf, ly = inf, lz = inf, ux = -inf, uy = -inf, uz = -inf;  // displacement box (BOX)
   double v2max = 0;
   bool bad = false;
   for (std::size_t i = lo; i < hi; ++i) {
@@ -755,6 +822,11 @@ template <int D, bool PX> void Engine::Impl::drift_pass(int t) {
       Y[i] += dt * VY[i];
       dispy[i] += dt * VY[i];
       sdy += dispy[i];
+      if constexpr (BOX) ly = std::min(ly, dispy[i]), uy = std::max(uy, dispy[i]);
+    }
+    if constexpr (BOX) {
+      lx = std::min(lx, dispx[i]), ux = std::max(ux, dispx[i]);
+      lz = std::min(lz, dispz[i]), uz = std::max(uz, dispz[i]);
     }
     double v2 = VX[i] * VX[i] + VZ[i] * VZ[i];
     if constexpr (D == 3) v2 += VY[i] * VY[i];
@@ -769,37 +841,46 @@ template <int D, bool PX> void Engine::Impl::drift_pass(int t) {
       else if (Y[i] < 0) Y[i] += cfg.width_y_m;
     }
   }
-  Part& P = part[t];
+  Part& P = part[b];
   P.sum[0] = sdx, P.sum[1] = sdy, P.sum[2] = sdz;
   P.v2 = v2max, P.bad = bad;
+  if constexpr (BOX) {
+    if constexpr (D == 2) ly = uy = 0;
+    P.lo[0] = lx, P.lo[1] = ly, P.lo[2] = lz, P.hi[0] = ux, P.hi[1] = uy, P.hi[2] = uz;
+  }
 }
 
-// After every drift_pass: thread t's largest squared deviation of a displacement from the mean displacement
-// (the partial sums combined in thread order, so the rebuild steps do not depend on scheduling).
-template <int D> void Engine::Impl::deviation_pass(int t) {
+// One thread, after every drift_pass: the largest squared deviation of a displacement from the mean
+// displacement (the rebuild test).
+template <int D> void Engine::Impl::deviation_pass() {
   const std::size_t n = g.size();
   double ax = 0, ay = 0, az = 0;
-  for (int u = 0; u < threads; ++u) ax += part[u].sum[0], ay += part[u].sum[1], az += part[u].sum[2];
+  for (int u = 0; u < nblk; ++u) ax += part[u].sum[0], ay += part[u].sum[1], az += part[u].sum[2];
   const double inv_n = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
   const double mx = ax * inv_n, my = ay * inv_n, mz = az * inv_n;
   double w = 0;
-  for (std::size_t i = grain_lo(t), hi = grain_lo(t + 1); i < hi; ++i) {
+  for (std::size_t i = blk[0], hi = blk[nblk]; i < hi; ++i) {
     const double ex = dispx[i] - mx, ez = dispz[i] - mz;
     double e2 = ex * ex + ez * ez;
     if constexpr (D == 3) e2 += (dispy[i] - my) * (dispy[i] - my);
     w = std::max(w, e2);
     if (!(e2 == e2)) w = e2;  // NaN propagates to the test below
   }
-  part[t].dev = w;
+  part[0].dev = w;
 }
 
-// The step loop. One parallel region runs many steps: every thread drifts, sums and kicks its own block of
-// grains and computes the contacts of its own rows of the neighbour list, with four barriers per step (after
-// the drift: displacement sums; after the deviations: the rebuild and guard decision; after the pair pass:
-// every force buffer complete; after the grain pass: the overlap decision). Every thread takes the same
-// decisions from the same partial results, so all leave the region together when a step needs serial work: a
-// neighbour-list rebuild, a guard that fired, the runaway-overlap stop, the state check every 256 steps, or
-// the end. The serial work is the same, in the same order, as in a step-by-step loop.
+// The step loop. One parallel region runs many steps. One thread: one block, the drift, the deviation from the
+// mean displacement (the rebuild test), the pair pass and the grain pass in turn. 2+ threads: each phase is
+// cut into the work blocks (blk), handed out by for_blocks (a thread first takes its own share, then helps
+// the others: dynamic balancing; the result does not depend on who did which block), with three barriers per
+// step (after the drift: the rebuild and guard decision from the blocks' displacement boxes; after the pair
+// pass: every force buffer complete; after the grain pass: the overlap decision). The rebuild test of 2+
+// threads is the bounding box of the displacements since the rebuild: a diagonal <= skin means no pair has
+// moved closer by more than the skin (the 1-thread test, every displacement within skin/2 of the mean, means
+// the same; the box needs no second pass over the grains). Every thread takes the same decisions from the same
+// partial results, so all leave the region together when a step needs serial work: a neighbour-list rebuild,
+// a guard that fired, the runaway-overlap stop, the state check every 256 steps, or the end. The serial work
+// is the same, in the same order, as in a step-by-step loop.
 template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps) {
   const std::size_t n = g.size();
   const double dt = cfg.dt_s;
@@ -819,17 +900,18 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
     const bool had_error = !error.empty();  // a runaway overlap of an earlier force evaluation
     const long s0 = s, steps0 = stats.steps;
     const bool drifted0 = drifted;
-    long s_end = s0;
+    long s_end = s0, ep_end = epoch;
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
       long ls = s0, lsteps = steps0;
+      long ep = epoch;  // this thread's count of the phases handed out (the same in every thread)
       bool pending = drifted0;
       for (;;) {
         if (pending) {  // forces of step lsteps (a rebuild, if one was due, is done)
-          pair_pass<D, PX, FR, BUD>(t);
+          for_blocks(t, ep++, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
 #pragma omp barrier
-          grain_pass<D, PX, FR, BUD>(t, true);
+          for_blocks(t, ep++, [&](int b) { grain_pass<D, PX, FR, BUD>(b, true); });
 #pragma omp barrier
           const bool err = had_error || overlap_exceeded();
           if (t == 0) finish_forces<BUD>();
@@ -844,18 +926,27 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           pending = false;
         }
         if (ls >= nsteps) break;  // Leave::done
-        drift_pass<D, PX>(t);
-#pragma omp barrier
-        deviation_pass<D>(t);
-#pragma omp barrier
-        ++ls, ++lsteps, pending = true;
-        if (t == 0) time += dt, ++stats.steps;
         double w = 0, vv = 0;
         bool b = false;
-        for (int u = 0; u < threads; ++u) {
-          if (!(part[u].dev <= w)) w = part[u].dev;
-          b |= part[u].bad, vv = std::max(vv, part[u].v2);
+        if (!multi) {
+          drift_pass<D, PX, false>(0);
+          deviation_pass<D>();
+          if (!(part[0].dev <= w)) w = part[0].dev;  // a NaN propagates
+          b |= part[0].bad, vv = std::max(vv, part[0].v2);
+        } else {
+          for_blocks(t, ep++, [&](int q) { drift_pass<D, PX, true>(q); });
+#pragma omp barrier
+          const double inf = std::numeric_limits<double>::infinity();
+          double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};  // the box of all displacements
+          for (int q = 0; q < nblk; ++q) {
+            for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], part[q].lo[c]), hi[c] = std::max(hi[c], part[q].hi[c]);
+            b |= part[q].bad, vv = std::max(vv, part[q].v2);
+          }
+          const double ex = hi[0] - lo[0], ey = hi[1] - lo[1], ez = hi[2] - lo[2];
+          w = 0.25 * (ex * ex + ey * ey + ez * ez);  // (diagonal / 2)^2, compared with (skin / 2)^2 below
         }
+        ++ls, ++lsteps, pending = true;
+        if (t == 0) time += dt, ++stats.steps;
         const bool guard = b || 0.5 * mass_min * vv > energy_factor * energy_avail_last;
         const bool rebuild_due = n > 0 && !(w <= half_skin2);
         if (guard || rebuild_due) {
@@ -866,9 +957,10 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           break;
         }
       }
-      if (t == 0) s_end = ls;
+      if (t == 0) s_end = ls, ep_end = ep;
     }
     s = s_end;
+    epoch = ep_end;
     drifted = leave == Leave::guard || leave == Leave::rebuild;
     switch (leave) {
       case Leave::done: break;
@@ -1007,8 +1099,8 @@ void Engine::remove_grains(std::vector<std::size_t> indices) {
     }
   for (std::size_t k = indices.size(); k-- > 0;) per_grain(indices[k]);  // highest first keeps indices valid
   I.old_of = std::move(old_of);
-  for (int t = 0; t < I.threads; ++t)
-    for (auto& b : I.buf[t]) b.resize(I.g.size());
+  for (int b = 0; b < I.nblk; ++b)
+    for (auto& v : I.buf[b]) v.resize(I.g.size());
   I.need_rebuild = true;
   I.need_forces = true;
 }
@@ -1028,8 +1120,8 @@ void Engine::add_grain(std::int64_t id, double r, double x, double y, double z, 
     v->push_back(0.0);
   for (auto* pv : {&I.phx, &I.phy, &I.phz})
     for (auto& v : *pv) v.push_back(0.0);
-  for (int t = 0; t < I.threads; ++t)
-    for (auto& b : I.buf[t]) b.resize(I.g.size());
+  for (int b = 0; b < I.nblk; ++b)
+    for (auto& v : I.buf[b]) v.resize(I.g.size());
   if (I.energy_ready) {  // energy guard: an inserted grain brings its energy (its kinetic part is available)
     const std::size_t i = I.g.size() - 1;
     const double e = I.grain_energy(i), pe = I.potential_energy(i);
@@ -1046,7 +1138,7 @@ void Engine::enable_budget(bool on) {
 
 std::vector<ContactRecord> Engine::contact_records() const {
   std::vector<ContactRecord> all;
-  for (int t = 0; t < impl_->threads; ++t) all.insert(all.end(), impl_->records[t].begin(), impl_->records[t].end());
+  for (int b = 0; b < impl_->nblk; ++b) all.insert(all.end(), impl_->records[b].begin(), impl_->records[b].end());
   return all;
 }
 
