@@ -171,10 +171,28 @@ void Distribution::quantiles(const double* u, double* x, std::size_t n) const no
       for (std::size_t i = 0; i < n; ++i)
         x[i] = std::clamp(std::exp(a + b * gsl_cdf_ugaussian_Pinv(cdf_lo + unit(u[i]) * (cdf_hi - cdf_lo))), lo, hi);
       return;
-    case DistributionKind::triangular:
+    case DistributionKind::triangular: {
+      // quantile()'s expressions, with the constants of the law hoisted.
+      const double w = hi - lo, fc = (a - lo) / w, left = a - lo, right = hi - a;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double v = unit(u[i]);
+        x[i] = v < fc ? lo + std::sqrt(v * w * left) : hi - std::sqrt((1 - v) * w * right);
+      }
+      return;
+    }
     case DistributionKind::pert:
       for (std::size_t i = 0; i < n; ++i) x[i] = quantile(u[i]);
       return;
+  }
+}
+
+void Distribution::quantiles_of_scores(const double* z, double* x, std::size_t n) const noexcept {
+  if (kind == DistributionKind::normal && !truncated) {
+    for (std::size_t i = 0; i < n; ++i) x[i] = a + b * z[i];
+  } else if (kind == DistributionKind::lognormal && !truncated) {
+    for (std::size_t i = 0; i < n; ++i) x[i] = std::exp(a + b * z[i]);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) x[i] = quantile(gsl_cdf_ugaussian_P(z[i]));
   }
 }
 

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 #include <memory>
 #include <numeric>
+#include <stdexcept>
 
 #include "granjump/core/constants.h"
 #include "granjump/core/errors.h"
@@ -87,6 +88,9 @@ using Rng = std::unique_ptr<gsl_rng, RngDeleter>;
 Rng make_rng(unsigned long seed) {
   Rng r(gsl_rng_alloc(gsl_rng_mt19937));
   if (!r) throw NumericalError("gsl_rng_alloc failed");
+  static_assert(sizeof(unsigned long) >= 4);
+  if (gsl_rng_min(r.get()) != 0 || gsl_rng_max(r.get()) != 0xFFFFFFFFul)
+    throw NumericalError("gsl_rng_mt19937: expected 32-bit words");  // the mc fill reads them as such
   gsl_rng_set(r.get(), seed);
   return r;
 }
@@ -104,8 +108,12 @@ namespace {
 constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;  // x86-64 and arm64 transparent huge page
 }
 
+namespace {
+constexpr std::size_t huge_page_threshold = std::size_t{256} << 10;
+}
+
 void* allocate_sample_storage(std::size_t bytes) {
-  if (bytes < 2 * huge_page_bytes) return ::operator new(bytes);
+  if (bytes < huge_page_threshold) return ::operator new(bytes);
   const std::size_t rounded = (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
   void* p = ::operator new(rounded, std::align_val_t{huge_page_bytes});
 #if defined(MADV_HUGEPAGE)
@@ -115,7 +123,7 @@ void* allocate_sample_storage(std::size_t bytes) {
 }
 
 void free_sample_storage(void* p, std::size_t bytes) noexcept {
-  if (bytes < 2 * huge_page_bytes) ::operator delete(p);
+  if (bytes < huge_page_threshold) ::operator delete(p);
   else ::operator delete(p, std::align_val_t{huge_page_bytes});
 }
 
@@ -190,9 +198,15 @@ void UnitSampler::fill(std::size_t g, double* u) const {
   if (d == 0) return;
   switch (options_.method) {
     case SamplingMethod::mc: {
+      // Each 32-bit word k of MT19937 read at the midpoint of its cell, (k + 1/2) 2^-32: in (0, 1), never
+      // 0 or 1, and unbiased (gsl_rng_uniform's k 2^-32 is biased by -2^-33 and may be 0). The type's
+      // get function is called directly (gsl_rng_get without the extra call per number).
       Rng rng = make_rng(group_seed(options_.seed, stream_mc, g));
+      unsigned long (*const get)(void*) = rng->type->get;
+      void* const state = rng->state;
+      constexpr double cell = 0x1p-32;
       for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = 0; j < d; ++j) u[j * n + i] = gsl_rng_uniform_pos(rng.get());
+        for (std::size_t j = 0; j < d; ++j) u[j * n + i] = (static_cast<double>(get(state)) + 0.5) * cell;
       return;
     }
     case SamplingMethod::lhs: {
@@ -246,7 +260,39 @@ void UnitSampler::fill(std::size_t g, double* u) const {
   }
 }
 
+void UnitSampler::fill_mc(std::size_t g, double* u, const std::vector<char>& normal_score) const {
+  if (options_.method != SamplingMethod::mc) throw std::logic_error("UnitSampler::fill_mc: mc only");
+  const std::size_t n = group_size(g), d = dims_;
+  if (d == 0) return;
+  // As fill's mc case (same stream and row-major order of draws), a standard normal score from GSL's
+  // ziggurat (Marsaglia & Tsang 2000) where asked, a midpoint-read 32-bit word elsewhere.
+  Rng rng = make_rng(group_seed(options_.seed, stream_mc, g));
+  unsigned long (*const get)(void*) = rng->type->get;
+  void* const state = rng->state;
+  constexpr double cell = 0x1p-32;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < d; ++j)
+      u[j * n + i] = normal_score[j] ? gsl_ran_gaussian_ziggurat(rng.get(), 1.0)
+                                     : (static_cast<double>(get(state)) + 0.5) * cell;
+}
+
 namespace {
+
+// Rank correlation on standard normal scores (mc): z_c <- sum_l L(c, l) z_l over l <= c for the columns
+// `cols`, L the Cholesky factor of the score correlation (ordered like `cols`); the first column is left
+// as it is (L00 = 1). In place, last column first, so every row reads the scores before the update.
+void correlate_scores(double* z, std::size_t n, const std::vector<std::size_t>& cols, const Eigen::MatrixXd& L) {
+  for (std::size_t c = cols.size(); c-- > 1;) {
+    double* zc = z + cols[c] * n;
+    const double lcc = L(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c));
+    for (std::size_t i = 0; i < n; ++i) zc[i] *= lcc;
+    for (std::size_t l = 0; l < c; ++l) {
+      const double lcl = L(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(l));
+      const double* zl = z + cols[l] * n;
+      for (std::size_t i = 0; i < n; ++i) zc[i] += lcl * zl[i];
+    }
+  }
+}
 
 // Sorts n values in (0, 1) into `out`: bucket k = floor(u n), then insertion sort inside the buckets
 // (about one value each for these near-uniform columns: linear time instead of n log n).
@@ -426,10 +472,12 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
       throw InputError("rank correlation matrix is not positive definite: the pairs given contradict each other");
   }
 
-  // qmc: the copula's columns in the order of their sequence coordinates (most important first).
+  // mc and qmc: a Gaussian copula, its columns in the order of their sequence coordinates (qmc: most
+  // important first; mc: the spec order). mc rows are then independent, so its order-statistic
+  // (binomial) intervals hold exactly (Iman-Conover fixed each group's score correlation: not quite).
   std::vector<std::size_t> copula_cols;
-  Eigen::MatrixXd copula_corr;
-  if (options.method == SamplingMethod::qmc && !corr_cols.empty()) {
+  Eigen::MatrixXd copula_corr, copula_l;
+  if (options.method != SamplingMethod::lhs && !corr_cols.empty()) {
     std::vector<std::size_t> idx(corr_cols.size());
     std::iota(idx.begin(), idx.end(), std::size_t{0});
     std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
@@ -443,6 +491,17 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
         copula_corr(a, b) = score_corr(static_cast<Eigen::Index>(idx[static_cast<std::size_t>(a)]),
                                        static_cast<Eigen::Index>(idx[static_cast<std::size_t>(b)]));
     }
+    copula_l = Eigen::LLT<Eigen::MatrixXd>(copula_corr).matrixL();  // positive definite: checked above
+  }
+  // mc: normal and lognormal inputs, and every correlated one, are drawn as standard normal scores z
+  // (x = mean + sd z, e^(mu + sigma z), or F^-1(Phi(z)): Distribution::quantiles_of_scores), so the
+  // copula needs no Phi^-1 and an untruncated normal or lognormal input no Phi^-1 either.
+  const bool mc = options.method == SamplingMethod::mc;
+  std::vector<char> score_col(d, 0);
+  if (mc) {
+    for (std::size_t j = 0; j < d; ++j)
+      score_col[j] = marginals[j].kind == DistributionKind::normal || marginals[j].kind == DistributionKind::lognormal;
+    for (std::size_t c : corr_cols) score_col[c] = 1;
   }
 
   SampleTable t;
@@ -464,7 +523,7 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
   constexpr std::size_t block = 1024;
 #pragma omp parallel num_threads(sweep_thread_count(options))
   {
-    std::vector<double> u, x(d * block);
+    SampleColumn u, x(d * block);  // per-thread scratch on huge pages (see allocate_sample_storage)
     std::vector<const double*> in_ptr(d);
     std::vector<double*> out_ptr(k_out);
 #pragma omp for schedule(dynamic, 1)
@@ -473,10 +532,15 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
       const std::size_t n = sampler.group_size(g), off = sampler.group_offset(g);
       u.resize(n * d);
       try {
-        sampler.fill(g, u.data());
-        if (!corr_cols.empty()) {
-          if (options.method == SamplingMethod::qmc) gaussian_copula(u.data(), n, copula_cols, copula_corr);
-          else iman_conover(u.data(), n, corr_cols, score_corr, options.seed, g);
+        if (mc) {
+          sampler.fill_mc(g, u.data(), score_col);
+          if (!corr_cols.empty()) correlate_scores(u.data(), n, copula_cols, copula_l);
+        } else {
+          sampler.fill(g, u.data());
+          if (!corr_cols.empty()) {
+            if (options.method == SamplingMethod::lhs) iman_conover(u.data(), n, corr_cols, score_corr, options.seed, g);
+            else gaussian_copula(u.data(), n, copula_cols, copula_corr);
+          }
         }
       } catch (const std::exception& e) {
 #pragma omp critical
@@ -489,7 +553,8 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
         for (std::size_t j = 0; j < d; ++j) {
           double* xj = keep_inputs ? t.inputs[j].data() + off + s : x.data() + j * block;
           const double* uj = u.data() + j * n + s;
-          marginals[j].quantiles(uj, xj, nb);
+          if (score_col[j]) marginals[j].quantiles_of_scores(uj, xj, nb);
+          else marginals[j].quantiles(uj, xj, nb);
           in_ptr[j] = xj;
         }
         for (std::size_t k = 0; k < k_out; ++k) out_ptr[k] = t.outputs[k].data() + off + s;

@@ -1,5 +1,6 @@
 #include "granjump/uncertainty/distribution.h"
 
+#include <gsl/gsl_cdf.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -93,6 +94,37 @@ TEST(Distribution, InvalidParametersAreInputErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("spec.toml: key 'u'"), std::string::npos);
   }
+}
+
+TEST(Distribution, QuantilesOfNormalScoresAreTheQuantilesOfTheirProbabilities) {
+  // x = F^-1(Phi(z)): the closed forms (normal, lognormal) against GSL's Phi and the inverse CDF.
+  const Distribution cases[] = {Distribution::uniform(-1, 3),
+                                Distribution::normal(14, 2),
+                                Distribution::normal(14, 2).truncate(4, 1.0 / 0.0),
+                                Distribution::lognormal_median(1.2, 0.2),
+                                Distribution::lognormal_median(1.2, 0.2).truncate(0.5, 3),
+                                Distribution::triangular(0.35, 0.45, 0.55)};
+  std::vector<double> z;
+  // |z| <= 4.5: further out Phi(z) rounds near 1 and the reference, not the closed form, loses digits.
+  for (int i = -45; i <= 45; ++i) z.push_back(i / 10.0 + 1e-3);
+  for (const auto& d : cases) {
+    std::vector<double> x(z.size());
+    d.quantiles_of_scores(z.data(), x.data(), z.size());
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const double expected = d.quantile(gsl_cdf_ugaussian_P(z[i]));
+      EXPECT_NEAR(x[i], expected, 1e-9 * std::abs(expected) + 1e-12) << d.describe() << " z = " << z[i];
+    }
+  }
+  // The untruncated closed forms exactly.
+  const double zz[] = {-1.5, 0.0, 2.0};
+  double x[3];
+  Distribution::normal(14, 2).quantiles_of_scores(zz, x, 3);
+  EXPECT_EQ(x[0], 11.0);
+  EXPECT_EQ(x[1], 14.0);
+  EXPECT_EQ(x[2], 18.0);
+  Distribution::lognormal_median(1.2, 0.2).quantiles_of_scores(zz, x, 3);
+  EXPECT_DOUBLE_EQ(x[1], 1.2);
+  EXPECT_DOUBLE_EQ(x[2], 1.2 * std::exp(0.4));
 }
 
 TEST(Distribution, ColumnQuantilesEqualTheScalarOnesBitForBit) {

@@ -178,7 +178,8 @@ TEST(Sampling, ResultIsBitIdenticalWhateverTheThreadCount) {
   }
 }
 
-TEST(Sampling, ImanConoverReachesTheRankCorrelationAndKeepsTheMarginals) {
+TEST(Sampling, RankCorrelationIsReachedAndTheMarginalsKept) {
+  // lhs: Iman-Conover; mc: Gaussian copula on normal scores; qmc: Gaussian copula on the net.
   const std::vector<Distribution> m{Distribution::lognormal_median(1.2, 0.2), Distribution::normal(14, 2),
                                     Distribution::uniform(0, 1)};
   Eigen::MatrixXd rc = Eigen::MatrixXd::Identity(3, 3);

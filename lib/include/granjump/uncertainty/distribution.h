@@ -42,6 +42,9 @@ struct Distribution {
   double quantile(double u) const noexcept;
   // x[i] = quantile(u[i]) for i < n, bit for bit, with the law's dispatch hoisted out of the loop.
   void quantiles(const double* u, double* x, std::size_t n) const noexcept;
+  // x[i] = F^-1(Phi(z[i])) for standard normal scores z[i]: mean + sd z (normal) and e^(mu + sigma z)
+  // (lognormal) when untruncated, with neither Phi nor Phi^-1; quantile(Phi(z)) otherwise.
+  void quantiles_of_scores(const double* z, double* x, std::size_t n) const noexcept;
   // Mean and variance of the (truncated) law, analytic where closed-form; used by reports and tests.
   double mean() const;
   double variance() const;

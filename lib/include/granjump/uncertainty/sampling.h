@@ -1,17 +1,19 @@
 // Sampling engine of `granjump sweep`: plain Monte Carlo, Latin hypercube and randomised
-// quasi-Monte Carlo points in (0,1)^d, optional Iman-Conover rank correlation, the inverse-CDF
-// transform to physical inputs, and the evaluation of a model on every sample, threaded with OpenMP.
+// quasi-Monte Carlo points in (0,1)^d, optional rank correlation (Gaussian copula for mc and qmc,
+// Iman-Conover for lhs), the inverse-CDF transform to physical inputs, and the evaluation of a model on every sample, threaded with OpenMP.
 //
 // Determinism: the samples are cut into groups fixed by (method, N, replicates) alone, never by the
 // thread count. Each group draws from its own gsl_rng (MT19937) seeded from (seed, stream, group)
 // and writes its own slice of the result, so a run is bit-identical for a seed whatever --threads.
-//   mc:  groups of mc_group_size consecutive samples (the Iman-Conover unit when correlated).
+//   mc:  groups of mc_group_size consecutive samples; independent rows: normal and lognormal inputs,
+//        and every correlated one, drawn as standard normal scores (GSL's ziggurat), the others as
+//        uniforms; rank correlation by a Gaussian copula on the scores.
 //   lhs: R replicates, each a Latin hypercube of ~N/R points (gsl_ran_shuffle per column).
 //   qmc: R replicates of the first ~N/R points of GSL's Sobol (random linear matrix scramble + digital
 //        shift, fresh per replicate)
 //        or Halton (Cranley-Patterson random shift) sequence; inputs may be mapped to coordinates in
 //        order of importance (SamplingOptions::qmc_coordinates); rank correlation by a Gaussian copula
-//        (gaussian_copula), which keeps the net's structure, where mc and lhs use Iman-Conover.
+//        (gaussian_copula), which keeps the net's structure, where lhs uses Iman-Conover.
 // This file knows nothing of dams: a SweepModel maps input vectors to outputs.
 #pragma once
 
@@ -53,6 +55,40 @@ struct SamplingOptions {
   void validate() const;
 };
 
+// Storage of the large per-sample columns (a 10^6-sample sweep keeps 5 columns of 8 MB) and of the
+// per-thread scratch of the sampling loop. Allocated without zero-filling (draw_and_evaluate writes
+// every element, from the thread that computes it) and, from 256 KiB on, rounded up to whole 2 MiB
+// transparent huge pages (MADV_HUGEPAGE on Linux): a 4 KiB page fault costs ~30 us on the virtual
+// machines granjump is benchmarked on, zero-filling a 2 MiB page ~0.2 ms, so a table costs a few dozen
+// faults instead of ten thousand.
+void* allocate_sample_storage(std::size_t bytes);
+void free_sample_storage(void* p, std::size_t bytes) noexcept;
+
+template <class T>
+struct SampleStorageAllocator {
+  using value_type = T;
+  SampleStorageAllocator() = default;
+  template <class U>
+  SampleStorageAllocator(const SampleStorageAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(allocate_sample_storage(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { free_sample_storage(p, n * sizeof(T)); }
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;  // default-initialisation: no zero fill
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  bool operator==(const SampleStorageAllocator<U>&) const noexcept { return true; }
+};
+
+// One per-sample column (inputs or outputs of a SampleTable).
+using SampleColumn = std::vector<double, SampleStorageAllocator<double>>;
+// The per-sample status codes (0 = valid), stored like the columns.
+using StatusColumn = std::vector<std::uint8_t, SampleStorageAllocator<std::uint8_t>>;
+
 // Unit points of one sampling plan, group by group.
 class UnitSampler {
  public:
@@ -66,12 +102,16 @@ class UnitSampler {
   std::size_t coordinate(std::size_t j) const { return options_.qmc_coordinates.empty() ? j : options_.qmc_coordinates[j]; }
   // Fills u[j * n + i] (column j, row i; n = group_size(g)) with the group's points in (0, 1).
   void fill(std::size_t g, double* u) const;
+  // mc only: fills like fill(), but a column j with normal_score[j] != 0 gets independent standard
+  // normal scores (GSL's gsl_ran_gaussian_ziggurat) instead of points in (0, 1), for
+  // Distribution::quantiles_of_scores.
+  void fill_mc(std::size_t g, double* u, const std::vector<char>& normal_score) const;
 
  private:
   std::size_t dims_;
   SamplingOptions options_;
   std::vector<std::size_t> offsets_;
-  std::vector<double> qmc_base_;  // qmc: first max-group-size points of the sequence, row-major
+  SampleColumn qmc_base_;  // qmc: first max-group-size points of the sequence, row-major
 };
 
 // Seed of group `group` in stream `stream` (a distinct MT19937 seed for every group of a stream).
@@ -107,48 +147,20 @@ class SweepModel {
                         std::uint8_t* status) const = 0;
 };
 
-// Storage of the large per-sample columns: a 10^6-sample sweep keeps 5 columns of 8 MB. Allocated
-// without zero-filling (draw_and_evaluate writes every element, from the thread that computes it) and,
-// on Linux, advised to transparent huge pages (MADV_HUGEPAGE), so the table costs a few dozen page
-// faults instead of ten thousand zero-filled 4 KiB ones.
-void* allocate_sample_storage(std::size_t bytes);
-void free_sample_storage(void* p, std::size_t bytes) noexcept;
-
-template <class T>
-struct SampleStorageAllocator {
-  using value_type = T;
-  SampleStorageAllocator() = default;
-  template <class U>
-  SampleStorageAllocator(const SampleStorageAllocator<U>&) noexcept {}
-  T* allocate(std::size_t n) { return static_cast<T*>(allocate_sample_storage(n * sizeof(T))); }
-  void deallocate(T* p, std::size_t n) noexcept { free_sample_storage(p, n * sizeof(T)); }
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;  // default-initialisation: no zero fill
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-  template <class U>
-  bool operator==(const SampleStorageAllocator<U>&) const noexcept { return true; }
-};
-
-// One per-sample column (inputs or outputs of a SampleTable).
-using SampleColumn = std::vector<double, SampleStorageAllocator<double>>;
 
 struct SampleTable {
   std::size_t size = 0;
   std::vector<SampleColumn> inputs;             // [j][i], filled only when asked (keep_inputs)
   std::vector<SampleColumn> outputs;            // [k][i]
-  std::vector<std::uint8_t> status;             // [i], 0 = valid
+  StatusColumn status;                          // [i], 0 = valid
   std::vector<std::size_t> replicate_offsets;   // lhs/qmc: R + 1 offsets of the replicates; mc: {0, N}
 };
 
 using ProgressFn = std::function<void(double fraction_done)>;
 
-// Draws options.samples samples of the marginals (rank-correlated by Iman-Conover within each group
-// when `rank_correlation` is not the identity; pass an empty matrix for independent inputs),
+// Draws options.samples samples of the marginals (rank-correlated when `rank_correlation` is not the
+// identity: mc and qmc by a Gaussian copula, lhs by Iman-Conover within each replicate; pass an empty
+// matrix for independent inputs),
 // evaluates the model on them and returns the table.
 SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const Eigen::MatrixXd& rank_correlation,
                               const SweepModel& model, const SamplingOptions& options, bool keep_inputs,
