@@ -138,6 +138,11 @@ class Engine::Impl {
   std::vector<std::size_t> bc_start, cb_start;
   std::vector<std::uint32_t> block_chunks, chunk_blocks;
   void mark_touched();
+  // 2+ threads, at a rebuild: sort the grains by key (a cell index, x-major: neighbours get near indices, so a
+  // work block's rows touch few other blocks' grains and each thread's blocks stay a compact region) with a
+  // stable counting sort, and permute every per-grain array; old_of then maps to the indices of the last list
+  // (tangential history and the work split carry over).
+  void reorder(const std::vector<std::size_t>& key, std::size_t nkey);
   // Run f(b) for the blocks of one phase (epoch ep) that thread t claims: first its own share of the blocks
   // [nblk t / T, nblk (t + 1) / T) in order (the same blocks every step: their data stays in t's cache), then
   // other threads' blocks from the end of their share (dynamic balancing). Each block is done exactly once.
@@ -295,15 +300,27 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
   }
   ncz = std::max(1, std::min(100000, static_cast<int>((zmax - zmin) / cut) + 1));
   const std::size_t ncell = static_cast<std::size_t>(ncx) * ncy * ncz;
+  auto cell_of = [&](std::size_t k, int& ix, int& iy, int& iz) {
+    ix = std::clamp(static_cast<int>((g.x[k] - x0) / csx), 0, ncx - 1);
+    iz = std::clamp(static_cast<int>((g.z[k] - zmin) / cut), 0, ncz - 1);
+    iy = 0;
+    if constexpr (D == 3) iy = std::clamp(static_cast<int>(g.y[k] / csy), 0, ncy - 1);
+  };
+  if (threads > 1) {  // 2+ threads: grains re-ordered column by column (x-major cells), see reorder()
+    std::vector<std::size_t> key(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      int ix, iy, iz;
+      cell_of(k, ix, iy, iz);
+      key[k] = (static_cast<std::size_t>(ix) * ncz + iz) * ncy + iy;
+    }
+    reorder(key, ncell);
+  }
   cell_head.assign(ncell, -1);
   cell_next.assign(n, -1);
   std::vector<int> cx(n), cy(n, 0), cz(n);
   for (std::size_t k = n; k-- > 0;) {  // reversed so each cell lists grains in increasing index
-    int ix = static_cast<int>((g.x[k] - x0) / csx);
-    ix = std::clamp(ix, 0, ncx - 1);
-    int iz = std::clamp(static_cast<int>((g.z[k] - zmin) / cut), 0, ncz - 1);
-    int iy = 0;
-    if constexpr (D == 3) iy = std::clamp(static_cast<int>(g.y[k] / csy), 0, ncy - 1);
+    int ix, iy, iz;
+    cell_of(k, ix, iy, iz);
     cx[k] = ix, cy[k] = iy, cz[k] = iz;
     const std::size_t c = (static_cast<std::size_t>(iz) * ncy + iy) * ncx + ix;
     cell_next[k] = cell_head[c];
@@ -458,6 +475,34 @@ void Engine::Impl::mark_touched() {
     chunk_blocks.insert(chunk_blocks.end(), v.begin(), v.end());
     cb_start.push_back(chunk_blocks.size());
   }
+}
+
+void Engine::Impl::reorder(const std::vector<std::size_t>& key, std::size_t nkey) {
+  const std::size_t n = g.size();
+  std::vector<std::size_t> start(nkey + 1, 0), perm(n);  // perm[new] = old
+  for (std::size_t k = 0; k < n; ++k) ++start[key[k] + 1];
+  for (std::size_t c = 0; c < nkey; ++c) start[c + 1] += start[c];
+  for (std::size_t k = 0; k < n; ++k) perm[start[key[k]]++] = k;
+  bool identity = true;
+  for (std::size_t k = 0; k < n && identity; ++k) identity = perm[k] == k;
+  if (identity) return;
+  std::vector<double> tmp(n);
+  auto apply = [&](std::vector<double>& v) {
+    if (v.size() != n) return;  // an array not in use (e.g. force buffers of another layout)
+    for (std::size_t k = 0; k < n; ++k) tmp[k] = v[perm[k]];
+    v.swap(tmp);
+  };
+  for (auto* v : {&g.r, &g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &mass, &inv_m, &inv_I, &fx, &fy,
+                  &fz, &tx, &ty, &tz, &dispx, &dispy, &dispz, &imgx, &bhx, &bhy, &bhz})
+    apply(*v);
+  for (auto* pv : {&phx, &phy, &phz})
+    for (auto& v : *pv) apply(v);
+  std::vector<std::int64_t> ids(n);
+  for (std::size_t k = 0; k < n; ++k) ids[k] = g.id[perm[k]];
+  g.id.swap(ids);
+  std::vector<long> o(n);
+  for (std::size_t k = 0; k < n; ++k) o[k] = old_of.empty() ? static_cast<long>(perm[k]) : old_of[perm[k]];
+  old_of.swap(o);
 }
 
 template <class F> void Engine::Impl::for_blocks(int t, long ep, F&& f) {
@@ -646,11 +691,16 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int b
     else return V<3>{WX[i], WY[i], WZ[i]};
   };
   const std::size_t lo = blk[b], hi = blk[b + 1];
+  const double* bp[max_blocks][6];  // the blocks' force buffers
+  for (int u = 0; u < nblk; ++u)
+    for (int c = 0; c < 6; ++c) bp[u][c] = buf[u][c].data();
+  const std::uint32_t* cb = chunk_blocks.data();
+  const std::size_t* cbs = cb_start.data();
   for (std::size_t i = lo; i < hi; ++i) {
     double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
     const std::size_t c = i >> chunk_shift;
-    for (std::size_t k = cb_start[c]; k < cb_start[c + 1]; ++k) {  // the blocks whose rows add to this chunk
-      const auto& bu = buf[chunk_blocks[k]];
+    for (std::size_t k = cbs[c]; k < cbs[c + 1]; ++k) {  // the blocks whose rows add to this chunk, in order
+      const double* const* bu = bp[cb[k]];
       sx += bu[0][i], sz += bu[2][i], qy += bu[4][i];
       if constexpr (D == 3) sy += bu[1][i], qx += bu[3][i], qz += bu[5][i];
     }
