@@ -438,6 +438,41 @@ void gaussian_copula(double* u, std::size_t n, const std::vector<std::size_t>& c
   }
 }
 
+RunningMoments RunningMoments::of(const double* x, const std::uint8_t* status, std::size_t count) {
+  RunningMoments m;
+  std::size_t first = 0;
+  while (first < count && status[first] != 0) ++first;
+  if (first == count) return m;
+  const double shift = x[first];
+  double sum = 0;
+  for (std::size_t i = first; i < count; ++i)
+    if (status[i] == 0) {
+      ++m.n;
+      sum += x[i] - shift;
+      m.min = std::min(m.min, x[i]), m.max = std::max(m.max, x[i]);
+    }
+  m.mean = shift + sum / static_cast<double>(m.n);
+  double ss = 0;
+  for (std::size_t i = first; i < count; ++i)
+    if (status[i] == 0) ss += (x[i] - m.mean) * (x[i] - m.mean);
+  m.m2 = ss;
+  return m;
+}
+
+void RunningMoments::merge(const RunningMoments& o) {
+  if (o.n == 0) return;
+  if (n == 0) {
+    *this = o;
+    return;
+  }
+  const double na = static_cast<double>(n), nb = static_cast<double>(o.n), nt = na + nb;
+  const double delta = o.mean - mean;
+  mean += delta * (nb / nt);
+  m2 += o.m2 + delta * delta * (na * nb / nt);
+  n += o.n;
+  min = std::min(min, o.min), max = std::max(max, o.max);
+}
+
 int sweep_thread_count(const SamplingOptions& options) {
   return options.threads > 0 ? options.threads : omp_get_max_threads();
 }
@@ -515,6 +550,8 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
     for (auto& c : t.inputs) c.resize(n_total);
   }
   t.replicate_offsets = options.method == SamplingMethod::mc ? std::vector<std::size_t>{0, n_total} : sampler.offsets();
+  t.group_offsets = sampler.offsets();
+  t.group_moments.assign(sampler.group_count(), std::vector<RunningMoments>(k_out));
 
   const std::size_t groups = sampler.group_count();
   std::atomic<std::size_t> done{0};
@@ -559,6 +596,8 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
         }
         for (std::size_t k = 0; k < k_out; ++k) out_ptr[k] = t.outputs[k].data() + off + s;
         model.evaluate(nb, in_ptr.data(), out_ptr.data(), t.status.data() + off + s);
+        for (std::size_t k = 0; k < k_out; ++k)
+          t.group_moments[g][k].merge(RunningMoments::of(out_ptr[k], t.status.data() + off + s, nb));
       }
       const std::size_t finished = ++done;
       if (progress && omp_get_thread_num() == 0) progress(static_cast<double>(finished) / static_cast<double>(groups));

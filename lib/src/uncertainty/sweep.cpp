@@ -46,31 +46,6 @@ struct OutputWork {
   double level_lo = 0, level_hi = 0;  // q_0.001, q_0.999 (exceedance range)
 };
 
-// Count, sum of (x - shift), min and max of the valid values of x in [first, last); sums of blocks of
-// 256 values in double, the block sums in long double (accurate for any n; exact for constant data).
-struct SegmentMoments {
-  std::size_t n = 0;
-  long double sum = 0;  // of x - shift
-  double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity();
-};
-
-SegmentMoments segment_moments(const double* x, const std::uint8_t* st, std::size_t first, std::size_t last,
-                               double shift) {
-  SegmentMoments m;
-  for (std::size_t b = first; b < last; b += 256) {
-    const std::size_t e = std::min(last, b + 256);
-    double s = 0;
-    for (std::size_t i = b; i < e; ++i)
-      if (st[i] == 0) {
-        ++m.n;
-        s += x[i] - shift;
-        m.min = std::min(m.min, x[i]), m.max = std::max(m.max, x[i]);
-      }
-    m.sum += s;
-  }
-  return m;
-}
-
 OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings& s) {
   OutputWork w;
   OutputSummary& r = w.summary;
@@ -79,32 +54,24 @@ OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings&
   const double* x = t.outputs[col].data();
   const std::uint8_t* st = t.status.data();
   // Replicate by replicate (mc: one segment); the column is read in place, never copied or reordered.
+  // Mean, sd, min and max from the moments the sampling loop took per group (in group order).
   const auto& off = t.replicate_offsets;
   const std::size_t reps = off.size() - 1;
-  std::vector<SegmentMoments> seg(reps);
-  SegmentMoments all;
-  std::size_t first_valid = 0;
-  while (first_valid < t.size && st[first_valid] != 0) ++first_valid;
-  const double shift = first_valid < t.size ? x[first_valid] : 0.0;  // run_sweep ensures a valid sample
-  for (std::size_t g = 0; g < reps; ++g) {
-    seg[g] = segment_moments(x, st, off[g], off[g + 1], shift);
-    all.n += seg[g].n, all.sum += seg[g].sum;
-    all.min = std::min(all.min, seg[g].min), all.max = std::max(all.max, seg[g].max);
-  }
-  const std::size_t n = all.n;
-  r.mean = shift + static_cast<double>(all.sum / static_cast<long double>(n));
-  r.min = all.min, r.max = all.max;
-  {
-    long double ss = 0;
-    for (std::size_t b = 0; b < t.size; b += 256) {
-      const std::size_t e = std::min(t.size, b + 256);
-      double p = 0;
-      for (std::size_t i = b; i < e; ++i)
-        if (st[i] == 0) p += (x[i] - r.mean) * (x[i] - r.mean);
-      ss += p;
+  std::vector<RunningMoments> seg(reps);
+  const bool have_groups = t.group_moments.size() + 1 == t.group_offsets.size() && !t.group_offsets.empty();
+  for (std::size_t g = 0, q = 0; g < reps; ++g) {
+    if (!have_groups) {
+      seg[g] = RunningMoments::of(x + off[g], st + off[g], off[g + 1] - off[g]);
+      continue;
     }
-    r.sd = n > 1 ? std::sqrt(static_cast<double>(ss / static_cast<long double>(n - 1))) : 0.0;
+    for (; q + 1 < t.group_offsets.size() && t.group_offsets[q + 1] <= off[g + 1]; ++q) seg[g].merge(t.group_moments[q][col]);
   }
+  RunningMoments all;
+  for (const auto& m : seg) all.merge(m);
+  const std::size_t n = all.n;
+  r.mean = all.mean;
+  r.min = all.min, r.max = all.max;
+  r.sd = n > 1 ? std::sqrt(all.m2 / static_cast<double>(n - 1)) : 0.0;
   // Ranks wanted: per replicate (replicated designs) the quantiles; pooled the quantiles, their
   // order-statistic interval ranks (mc) and, for the required height, q_0.001 and q_0.999.
   std::vector<std::vector<std::size_t>> seg_ranks(reps);
@@ -143,7 +110,7 @@ OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings&
   std::vector<std::vector<double>> qs(s.quantiles.size());
   for (std::size_t g = 0; g < reps; ++g) {
     if (seg[g].n == 0) continue;
-    means.push_back(shift + static_cast<double>(seg[g].sum / static_cast<long double>(seg[g].n)));
+    means.push_back(seg[g].mean);
     for (std::size_t i = 0; i < qs.size(); ++i) qs[i].push_back(os.segment[g][i]);
   }
   r.mean_interval = replicate_interval(means, r.mean, s.confidence);

@@ -1,4 +1,5 @@
 #include "granjump/uncertainty/statistics.h"
+#include "granjump/uncertainty/sampling.h"
 
 #include <gsl/gsl_cdf.h>
 #include <gtest/gtest.h>
@@ -108,4 +109,36 @@ TEST(Statistics, SegmentedOrderStatisticsMatchFullSorts) {
     ASSERT_EQ(got.pooled.size(), pooled.size());
     for (std::size_t k = 0; k < pooled.size(); ++k) EXPECT_EQ(got.pooled[k], all[pooled[k]]) << "kind " << kind;
   }
+}
+
+TEST(Statistics, MergedBlockMomentsEqualTheWholeSetsMoments) {
+  // Values 1..1000 with every 7th marked invalid, cut into uneven blocks and merged (Chan et al. 1979):
+  // the kept values' count, mean, sum of squared deviations, min and max, computed here directly.
+  std::vector<double> x(1000);
+  std::vector<std::uint8_t> st(1000, 0);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 1.0 + static_cast<double>(i), st[i] = i % 7 == 3 ? 2 : 0;
+  double n = 0, sum = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!st[i]) n += 1, sum += x[i];
+  const double mean = sum / n;
+  double m2 = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!st[i]) m2 += (x[i] - mean) * (x[i] - mean);
+  RunningMoments all;
+  for (std::size_t b = 0, len = 1; b < x.size(); b += len, len = len * 3 % 97 + 1)
+    all.merge(RunningMoments::of(x.data() + b, st.data() + b, std::min(len, x.size() - b)));
+  EXPECT_EQ(static_cast<double>(all.n), n);
+  EXPECT_NEAR(all.mean, mean, 1e-12 * mean);
+  EXPECT_NEAR(all.m2, m2, 1e-12 * m2);
+  EXPECT_EQ(all.min, 1.0);
+  EXPECT_EQ(all.max, 1000.0);
+  // Constant data: the mean exactly, no spread at all; a block with no kept value changes nothing.
+  std::vector<double> c(300, 0.1);
+  std::vector<std::uint8_t> ok(300, 0), none(300, 1);
+  RunningMoments k = RunningMoments::of(c.data(), ok.data(), 100);
+  k.merge(RunningMoments::of(c.data(), none.data(), 300));
+  k.merge(RunningMoments::of(c.data(), ok.data(), 200));
+  EXPECT_EQ(k.n, 300u);
+  EXPECT_EQ(k.mean, 0.1);
+  EXPECT_EQ(k.m2, 0.0);
 }

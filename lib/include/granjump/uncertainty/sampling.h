@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -148,12 +149,30 @@ class SweepModel {
 };
 
 
+// Count, mean, sum of squared deviations (m2), min and max of a set of values; merge() combines two
+// sets by Chan, Golub & LeVeque (1979), "Updating formulae and a pairwise algorithm for computing
+// sample variances": exact for constant data, stable for any n.
+struct RunningMoments {
+  std::size_t n = 0;
+  double mean = 0, m2 = 0;
+  double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity();
+  // Moments of the values x[i] with status[i] == 0 (i < count): two passes over the (cached) values,
+  // the mean's sum shifted by the first such value.
+  static RunningMoments of(const double* x, const std::uint8_t* status, std::size_t count);
+  void merge(const RunningMoments& o);
+};
+
 struct SampleTable {
   std::size_t size = 0;
   std::vector<SampleColumn> inputs;             // [j][i], filled only when asked (keep_inputs)
   std::vector<SampleColumn> outputs;            // [k][i]
   StatusColumn status;                          // [i], 0 = valid
   std::vector<std::size_t> replicate_offsets;   // lhs/qmc: R + 1 offsets of the replicates; mc: {0, N}
+  // group_moments[g][k]: moments of the valid values of output k in sampling group g (mc: groups of
+  // mc_group_size; lhs/qmc: the replicates), taken while the group's values were in cache, merged
+  // block by block in a fixed order (so they do not depend on the thread count).
+  std::vector<std::vector<RunningMoments>> group_moments;
+  std::vector<std::size_t> group_offsets;       // G + 1 offsets of the sampling groups
 };
 
 using ProgressFn = std::function<void(double fraction_done)>;
