@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <immintrin.h>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -50,6 +51,42 @@ constexpr int max_threads = 256;
 // depends on the grain count only, so runs with 2, 3, ... threads give identical results.
 constexpr std::size_t block_grains = 128;
 constexpr int max_blocks = 32;
+
+// The barrier of the step loop (2+ threads): sense-reversing, the arrivals counted on one cache line and the
+// release on another; a waiting thread spins (pause) for a while, then sleeps on the release word (C++20
+// atomic wait: a futex), so a thread whose partner has lost its core does not hold its own for long. About a
+// third of an OpenMP barrier's cost here when both threads run (one cache-line round trip instead of libgomp's
+// generic team barrier).
+class StepBarrier {
+ public:
+  // every one of the n threads calls wait(n, its own sense, initially false) once per barrier
+  void wait(int n, bool& sense) {
+    sense = !sense;
+    const int want = sense ? 1 : 0;
+    if (arrived_.v.fetch_add(1, std::memory_order_acq_rel) == n - 1) {
+      arrived_.v.store(0, std::memory_order_relaxed);
+      release_.v.store(sense ? 1 : 0, std::memory_order_release);
+      release_.v.notify_all();
+      return;
+    }
+    for (int k = 0; k < spin_count; ++k) {
+      if (release_.v.load(std::memory_order_acquire) == want) return;
+      _mm_pause();
+    }
+    while (release_.v.load(std::memory_order_acquire) != want) release_.v.wait(1 - want, std::memory_order_acquire);
+  }
+
+ private:
+  static constexpr int spin_count = 1000;  // pauses (some 10-50 us, well above a balanced step's wait) before sleeping
+  struct alignas(64) Arrived {
+    std::atomic<int> v{0};
+  };
+  struct alignas(64) Release {
+    std::atomic<int> v{0};  // the sense of the last completed barrier (0/1: an int, the futex word)
+  };
+  Arrived arrived_;
+  Release release_;
+};
 // Energy blow-up guard: the kinetic energy may exceed the energy the grains can have got (released potential
 // energy + kinetic energy at start or insertion, energy conservation with dissipative contacts) only by this
 // factor, which covers the initial elastic energy and the work of moving plates.
@@ -103,6 +140,7 @@ class Engine::Impl {
   };
   Claim claim[max_blocks];
   long epoch = 0;  // phases handed out so far (every thread counts the same phases)
+  bool step_sense = false;  // the step barrier's sense after the last region
   // base and plate history per grain (3 comps each; 2-D uses x, z)
   std::vector<double> bhx, bhy, bhz;
   std::vector<Plate> plates;
@@ -143,10 +181,11 @@ class Engine::Impl {
   // stable counting sort, and permute every per-grain array; old_of then maps to the indices of the last list
   // (tangential history and the work split carry over).
   void reorder(const std::vector<std::size_t>& key, std::size_t nkey);
-  // Run f(b) for the blocks of one phase (epoch ep) that thread t claims: first its own share of the blocks
+  // Run f(b) for the blocks of one phase (epoch ep) that thread t of T claims: first its own share of the blocks
   // [nblk t / T, nblk (t + 1) / T) in order (the same blocks every step: their data stays in t's cache), then
   // other threads' blocks from the end of their share (dynamic balancing). Each block is done exactly once.
-  template <class F> void for_blocks(int t, long ep, F&& f);
+  template <class F> void for_blocks(int t, int T, long ep, F&& f);
+  StepBarrier step_barrier;
   long error_step = -1;
   std::string error;
   // Energy blow-up guard (check_state): energy_cap = KE + rotational + potential energy [J] of the grains at
@@ -505,12 +544,12 @@ void Engine::Impl::reorder(const std::vector<std::size_t>& key, std::size_t nkey
   old_of.swap(o);
 }
 
-template <class F> void Engine::Impl::for_blocks(int t, long ep, F&& f) {
+template <class F> void Engine::Impl::for_blocks(int t, int T, long ep, F&& f) {
   if (!multi) {
     if (t == 0) f(0);
     return;
   }
-  const int T = threads, B = nblk;
+  const int B = nblk;
   auto take = [&](int b) {
     return claim[b].epoch.load(std::memory_order_relaxed) != ep &&
            claim[b].epoch.exchange(ep, std::memory_order_relaxed) != ep;
@@ -804,11 +843,11 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
   const long ep0 = epoch;
 #pragma omp parallel num_threads(threads)
   {
-    const int t = omp_get_thread_num();
-    for_blocks(t, ep0, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
+    const int t = omp_get_thread_num(), T = omp_get_num_threads();
+    for_blocks(t, T, ep0, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
 #pragma omp barrier
     // no kick: the forces of the current positions only
-    for_blocks(t, ep0 + 1, [&](int b) { grain_pass<D, PX, FR, BUD>(b, false); });
+    for_blocks(t, T, ep0 + 1, [&](int b) { grain_pass<D, PX, FR, BUD>(b, false); });
   }
   epoch = ep0 + 2;
   finish_forces<BUD>();
@@ -951,18 +990,20 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
     const long s0 = s, steps0 = stats.steps;
     const bool drifted0 = drifted;
     long s_end = s0, ep_end = epoch;
+    bool sense_end = step_sense;
 #pragma omp parallel num_threads(threads)
     {
-      const int t = omp_get_thread_num();
+      const int t = omp_get_thread_num(), T = omp_get_num_threads();
+      bool sense = step_sense;  // this thread's barrier sense (the same in every thread)
       long ls = s0, lsteps = steps0;
       long ep = epoch;  // this thread's count of the phases handed out (the same in every thread)
       bool pending = drifted0;
       for (;;) {
         if (pending) {  // forces of step lsteps (a rebuild, if one was due, is done)
-          for_blocks(t, ep++, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
-#pragma omp barrier
-          for_blocks(t, ep++, [&](int b) { grain_pass<D, PX, FR, BUD>(b, true); });
-#pragma omp barrier
+          for_blocks(t, T, ep++, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
+          if (T > 1) step_barrier.wait(T, sense);
+          for_blocks(t, T, ep++, [&](int b) { grain_pass<D, PX, FR, BUD>(b, true); });
+          if (T > 1) step_barrier.wait(T, sense);
           const bool err = had_error || overlap_exceeded();
           if (t == 0) finish_forces<BUD>();
           if (err) {
@@ -984,8 +1025,8 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           if (!(part[0].dev <= w)) w = part[0].dev;  // a NaN propagates
           b |= part[0].bad, vv = std::max(vv, part[0].v2);
         } else {
-          for_blocks(t, ep++, [&](int q) { drift_pass<D, PX, true>(q); });
-#pragma omp barrier
+          for_blocks(t, T, ep++, [&](int q) { drift_pass<D, PX, true>(q); });
+          if (T > 1) step_barrier.wait(T, sense);
           const double inf = std::numeric_limits<double>::infinity();
           double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};  // the box of all displacements
           for (int q = 0; q < nblk; ++q) {
@@ -1007,10 +1048,10 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           break;
         }
       }
-      if (t == 0) s_end = ls, ep_end = ep;
+      if (t == 0) s_end = ls, ep_end = ep, sense_end = sense;
     }
     s = s_end;
-    epoch = ep_end;
+    epoch = ep_end, step_sense = sense_end;
     drifted = leave == Leave::guard || leave == Leave::rebuild;
     switch (leave) {
       case Leave::done: break;
