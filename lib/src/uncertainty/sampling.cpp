@@ -85,19 +85,22 @@ struct RngDeleter {
 };
 using Rng = std::unique_ptr<gsl_rng, RngDeleter>;
 
-Rng make_rng(unsigned long seed) {
-  Rng r(gsl_rng_alloc(gsl_rng_mt19937));
+// MT19937 for lhs, qmc and Iman-Conover. mc, whose cost is mostly the generator (one word per uniform
+// or ziggurat normal), uses L'Ecuyer's maximally equidistributed combined Tausworthe generator (taus2,
+// period 2^88; one of GSL's simulation-quality generators), about twice as fast per word here.
+Rng make_rng(unsigned long seed, const gsl_rng_type* type = gsl_rng_mt19937) {
+  Rng r(gsl_rng_alloc(type));
   if (!r) throw NumericalError("gsl_rng_alloc failed");
   static_assert(sizeof(unsigned long) >= 4);
   if (gsl_rng_min(r.get()) != 0 || gsl_rng_max(r.get()) != 0xFFFFFFFFul)
-    throw NumericalError("gsl_rng_mt19937: expected 32-bit words");  // the mc fill reads them as such
+    throw NumericalError(fmt::format("gsl_rng_{}: expected 32-bit words", type->name));  // the mc fill reads them so
   gsl_rng_set(r.get(), seed);
   return r;
 }
 
 }  // namespace
 
-// MT19937 takes 32-bit seeds: a hashed per-stream base plus group times an odd constant, so the
+// MT19937 and taus2 take 32-bit seeds: a hashed per-stream base plus group times an odd constant, so the
 // groups of one stream never share a seed (multiplication by an odd number is a bijection mod 2^32).
 unsigned long group_seed(std::uint64_t seed, std::uint32_t stream, std::size_t group) {
   const std::uint64_t base = splitmix64(splitmix64(seed) ^ (static_cast<std::uint64_t>(stream) << 32));
@@ -198,10 +201,10 @@ void UnitSampler::fill(std::size_t g, double* u) const {
   if (d == 0) return;
   switch (options_.method) {
     case SamplingMethod::mc: {
-      // Each 32-bit word k of MT19937 read at the midpoint of its cell, (k + 1/2) 2^-32: in (0, 1), never
+      // Each 32-bit word k of the generator read at the midpoint of its cell, (k + 1/2) 2^-32: in (0, 1), never
       // 0 or 1, and unbiased (gsl_rng_uniform's k 2^-32 is biased by -2^-33 and may be 0). The type's
       // get function is called directly (gsl_rng_get without the extra call per number).
-      Rng rng = make_rng(group_seed(options_.seed, stream_mc, g));
+      Rng rng = make_rng(group_seed(options_.seed, stream_mc, g), gsl_rng_taus2);
       unsigned long (*const get)(void*) = rng->type->get;
       void* const state = rng->state;
       constexpr double cell = 0x1p-32;
@@ -266,7 +269,7 @@ void UnitSampler::fill_mc(std::size_t g, double* u, const std::vector<char>& nor
   if (d == 0) return;
   // As fill's mc case (same stream and row-major order of draws), a standard normal score from GSL's
   // ziggurat (Marsaglia & Tsang 2000) where asked, a midpoint-read 32-bit word elsewhere.
-  Rng rng = make_rng(group_seed(options_.seed, stream_mc, g));
+  Rng rng = make_rng(group_seed(options_.seed, stream_mc, g), gsl_rng_taus2);
   unsigned long (*const get)(void*) = rng->type->get;
   void* const state = rng->state;
   constexpr double cell = 0x1p-32;
@@ -444,6 +447,31 @@ RunningMoments RunningMoments::of(const double* x, const std::uint8_t* status, s
   while (first < count && status[first] != 0) ++first;
   if (first == count) return m;
   const double shift = x[first];
+  bool all_kept = first == 0;
+  for (std::size_t i = first; i < count && all_kept; ++i) all_kept = status[i] == 0;
+  if (all_kept) {
+    // Every value kept (the usual block): four independent partial sums, minima and maxima.
+    double s[4] = {0, 0, 0, 0}, lo[4], hi[4];
+    for (int l = 0; l < 4; ++l) lo[l] = hi[l] = shift;
+    std::size_t i = 0;
+    for (; i + 4 <= count; i += 4)
+      for (int l = 0; l < 4; ++l) {
+        const double v = x[i + l];
+        s[l] += v - shift;
+        lo[l] = std::min(lo[l], v), hi[l] = std::max(hi[l], v);
+      }
+    for (; i < count; ++i) s[0] += x[i] - shift, lo[0] = std::min(lo[0], x[i]), hi[0] = std::max(hi[0], x[i]);
+    m.n = count;
+    m.mean = shift + ((s[0] + s[1]) + (s[2] + s[3])) / static_cast<double>(count);
+    m.min = std::min(std::min(lo[0], lo[1]), std::min(lo[2], lo[3]));
+    m.max = std::max(std::max(hi[0], hi[1]), std::max(hi[2], hi[3]));
+    double q[4] = {0, 0, 0, 0};
+    for (i = 0; i + 4 <= count; i += 4)
+      for (int l = 0; l < 4; ++l) q[l] += (x[i + l] - m.mean) * (x[i + l] - m.mean);
+    for (; i < count; ++i) q[0] += (x[i] - m.mean) * (x[i] - m.mean);
+    m.m2 = (q[0] + q[1]) + (q[2] + q[3]);
+    return m;
+  }
   double sum = 0;
   for (std::size_t i = first; i < count; ++i)
     if (status[i] == 0) {

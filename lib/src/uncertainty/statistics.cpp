@@ -74,8 +74,19 @@ SegmentedOrderStatistics segmented_order_statistics(const double* x, const std::
   std::vector<std::uint32_t> hist(segs * buckets, 0);
   for (std::size_t g = 0; g < segs; ++g) {
     std::uint32_t* h = hist.data() + g * buckets;
-    for (std::size_t i = offsets[g]; i < offsets[g + 1]; ++i)
-      if (kept(i)) ++h[bucket(x[i])];
+    // Runs of 256 samples that are all kept (the usual case) are counted without the status test.
+    for (std::size_t b = offsets[g]; b < offsets[g + 1]; b += 256) {
+      const std::size_t e = std::min(offsets[g + 1], b + 256);
+      bool all_kept = true;
+      if (status)
+        for (std::size_t i = b; i < e; ++i) all_kept &= status[i] == 0;
+      if (all_kept) {
+        for (std::size_t i = b; i < e; ++i) ++h[bucket(x[i])];
+      } else {
+        for (std::size_t i = b; i < e; ++i)
+          if (kept(i)) ++h[bucket(x[i])];
+      }
+    }
   }
   // Where a rank falls: its bucket and the number of values in the buckets below.
   struct Target {
@@ -96,6 +107,7 @@ SegmentedOrderStatistics segmented_order_statistics(const double* x, const std::
   for (std::size_t r : pooled_ranks) pooled_targets.push_back(locate(pooled_counts, r));
   // slot[b]: 1 + index of the gather list of bucket b (0: not wanted); pooled and segment lists apart.
   std::vector<std::uint32_t> pooled_slot(buckets, 0), seg_slot(buckets, 0);
+  std::vector<std::uint8_t> wanted(buckets, 0);
   std::vector<std::vector<double>> pooled_lists;
   for (const Target& t : pooled_targets)
     if (!pooled_slot[t.bucket]) {
@@ -113,9 +125,12 @@ SegmentedOrderStatistics segmented_order_statistics(const double* x, const std::
         lists.emplace_back();
         seg_slot[t.bucket] = static_cast<std::uint32_t>(lists.size());
       }
+    // One test per value against the few wanted buckets (a NaN of a dropped sample maps to the last
+    // bucket and is then rejected by its status).
+    for (std::size_t b = 0; b < buckets; ++b) wanted[b] = seg_slot[b] != 0 || pooled_slot[b] != 0;
     for (std::size_t i = offsets[g]; i < offsets[g + 1]; ++i) {
-      if (!kept(i)) continue;
       const std::size_t b = bucket(x[i]);
+      if (!wanted[b] || !kept(i)) continue;
       if (const std::uint32_t s = seg_slot[b]) lists[s - 1].push_back(x[i]);
       if (const std::uint32_t s = pooled_slot[b]) pooled_lists[s - 1].push_back(x[i]);
     }

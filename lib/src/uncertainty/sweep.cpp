@@ -149,7 +149,7 @@ std::vector<ProbabilityEstimate> exceedance(const SampleTable& t, const std::vec
       }
       // Number of levels below x (= lower_bound's index): guessed from the even spacing, then made
       // exact against the levels themselves.
-      const double guess = std::ceil((x[i] - levels.front()) * inv_step);
+      const double guess = (x[i] - levels.front()) * inv_step;  // truncated: the loops below make it exact
       std::size_t j = guess > 0 ? (guess < static_cast<double>(m) ? static_cast<std::size_t>(guess) : m) : 0;
       while (j > 0 && !(levels[j - 1] < x[i])) --j;
       while (j < m && levels[j] < x[i]) ++j;

@@ -3,7 +3,7 @@
 // Iman-Conover for lhs), the inverse-CDF transform to physical inputs, and the evaluation of a model on every sample, threaded with OpenMP.
 //
 // Determinism: the samples are cut into groups fixed by (method, N, replicates) alone, never by the
-// thread count. Each group draws from its own gsl_rng (MT19937) seeded from (seed, stream, group)
+// thread count. Each group draws from its own gsl_rng (MT19937; mc: taus2) seeded from (seed, stream, group)
 // and writes its own slice of the result, so a run is bit-identical for a seed whatever --threads.
 //   mc:  groups of mc_group_size consecutive samples; independent rows: normal and lognormal inputs,
 //        and every correlated one, drawn as standard normal scores (GSL's ziggurat), the others as
@@ -115,7 +115,7 @@ class UnitSampler {
   SampleColumn qmc_base_;  // qmc: first max-group-size points of the sequence, row-major
 };
 
-// Seed of group `group` in stream `stream` (a distinct MT19937 seed for every group of a stream).
+// Seed of group `group` in stream `stream` (a distinct 32-bit generator seed for every group of a stream).
 unsigned long group_seed(std::uint64_t seed, std::uint32_t stream, std::size_t group);
 
 // Spearman rank correlation -> Pearson correlation of normal scores, 2 sin(pi rho / 6).
