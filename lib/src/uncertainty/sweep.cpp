@@ -10,6 +10,7 @@
 #include <iterator>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "granjump/core/atomic_file.h"
@@ -118,78 +119,98 @@ OutputWork summarise(const SampleTable& t, SweepOutput out, const SweepSettings&
   return w;
 }
 
-// P(required height > H) for every level of `levels` (ascending), with intervals.
-std::vector<ProbabilityEstimate> exceedance(const SampleTable& t, const std::vector<double>& levels,
-                                            const SweepSettings& s, int threads) {
-  const auto col = static_cast<std::size_t>(SweepOutput::required_height_m);
-  const auto& off = t.replicate_offsets;
-  const std::size_t reps = off.size() - 1, m = levels.size();
-  // counts[g][j] = samples of group g with x > levels[j]; valid[g] = valid samples of group g.
-  std::vector<std::vector<std::size_t>> counts(reps, std::vector<std::size_t>(m + 1, 0));
-  std::vector<std::size_t> valid(reps, 0);
-  // Chunks of at most `chunk` samples inside one group, counted in parallel; integer counts, so the
-  // sums do not depend on the thread count.
-  constexpr std::size_t chunk = std::size_t{1} << 16;
-  std::vector<std::pair<std::size_t, std::size_t>> chunks;  // (group, first sample)
-  for (std::size_t g = 0; g < reps; ++g)
-    for (std::size_t i = off[g]; i < off[g + 1]; i += chunk) chunks.emplace_back(g, i);
-  std::vector<std::vector<std::size_t>> below(chunks.size());  // below[c][j]: samples with exactly j levels < x
-  const double* x = t.outputs[col].data();
-  const double span = levels.back() - levels.front();
-  const double inv_step = m > 1 && span > 0 ? static_cast<double>(m - 1) / span : 0.0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::size_t c = 0; c < chunks.size(); ++c) {
-    const auto [g, first] = chunks[c];
-    const std::size_t last = std::min(first + chunk, off[g + 1]);
-    std::vector<std::size_t> b(m + 2, 0);  // b[m + 1]: invalid samples
+// P(required height > H) for every level of `levels` (ascending, evenly spaced) and for the extra
+// level (the dam height, if any), with intervals: one pass over the column, cut into chunks inside one
+// group each, counted independently (count(c) may run in parallel; integer counts, so the sums do not
+// depend on the thread count).
+class ExceedanceCounts {
+ public:
+  ExceedanceCounts(const SampleTable& t, std::vector<double> levels, std::optional<double> extra)
+      : t_(t), levels_(std::move(levels)), extra_(extra) {
+    const auto& off = t.replicate_offsets;
+    for (std::size_t g = 0; g + 1 < off.size(); ++g)
+      for (std::size_t i = off[g]; i < off[g + 1]; i += chunk) chunks_.emplace_back(g, i);
+    below_.resize(chunks_.size());
+    const std::size_t m = levels_.size();
+    const double span = levels_.back() - levels_.front();
+    inv_step_ = m > 1 && span > 0 ? static_cast<double>(m - 1) / span : 0.0;
+  }
+  std::size_t chunk_count() const { return chunks_.size(); }
+
+  // below_[c][j]: samples of chunk c with exactly j levels < x; [m]: above the extra level; [m + 1]: invalid.
+  void count(std::size_t c) {
+    const auto [g, first] = chunks_[c];
+    const std::size_t last = std::min(first + chunk, t_.replicate_offsets[g + 1]), m = levels_.size();
+    const double* x = t_.outputs[static_cast<std::size_t>(SweepOutput::required_height_m)].data();
+    const double extra = extra_.value_or(std::numeric_limits<double>::infinity());
+    std::vector<std::size_t> b(m + 3, 0);
     for (std::size_t i = first; i < last; ++i) {
-      if (t.status[i] != 0) {
-        ++b[m + 1];
+      if (t_.status[i] != 0) {
+        ++b[m + 2];
         continue;
       }
       // Number of levels below x (= lower_bound's index): guessed from the even spacing, then made
       // exact against the levels themselves.
-      const double guess = (x[i] - levels.front()) * inv_step;  // truncated: the loops below make it exact
+      const double guess = (x[i] - levels_.front()) * inv_step_;  // truncated: the loops below make it exact
       std::size_t j = guess > 0 ? (guess < static_cast<double>(m) ? static_cast<std::size_t>(guess) : m) : 0;
-      while (j > 0 && !(levels[j - 1] < x[i])) --j;
-      while (j < m && levels[j] < x[i]) ++j;
+      while (j > 0 && !(levels_[j - 1] < x[i])) --j;
+      while (j < m && levels_[j] < x[i]) ++j;
       ++b[j];
+      b[m + 1] += x[i] > extra;
     }
-    below[c] = std::move(b);
+    below_[c] = std::move(b);
   }
-  for (std::size_t c = 0; c < chunks.size(); ++c) {
-    const std::size_t g = chunks[c].first;
-    const std::vector<std::size_t>& b = below[c];
-    for (std::size_t j = 0; j <= m; ++j) valid[g] += b[j];
-    // x > levels[j] <=> more than j levels are below x.
-    std::size_t acc = 0;
-    for (std::size_t j = m; j-- > 0;) {
-      acc += b[j + 1];
-      counts[g][j] += acc;
+
+  // The estimates of the levels and, last, of the extra level (if any).
+  std::vector<ProbabilityEstimate> estimates(const SweepSettings& s) const {
+    const std::size_t reps = t_.replicate_offsets.size() - 1, m = levels_.size();
+    // counts[g][j] = samples of group g with x > level j (j = m: the extra level); valid[g] = valid samples.
+    std::vector<std::vector<std::size_t>> counts(reps, std::vector<std::size_t>(m + 1, 0));
+    std::vector<std::size_t> valid(reps, 0);
+    for (std::size_t c = 0; c < chunks_.size(); ++c) {
+      const std::size_t g = chunks_[c].first;
+      const std::vector<std::size_t>& b = below_[c];
+      for (std::size_t j = 0; j <= m; ++j) valid[g] += b[j];
+      // x > levels[j] <=> more than j levels are below x.
+      std::size_t acc = 0;
+      for (std::size_t j = m; j-- > 0;) {
+        acc += b[j + 1];
+        counts[g][j] += acc;
+      }
+      counts[g][m] += b[m + 1];
     }
-  }
-  std::size_t n_valid = 0;
-  for (auto v : valid) n_valid += v;
-  std::vector<ProbabilityEstimate> out;
-  for (std::size_t j = 0; j < m; ++j) {
-    std::size_t k = 0;
-    for (std::size_t g = 0; g < reps; ++g) k += counts[g][j];
-    ProbabilityEstimate e;
-    e.level_m = levels[j];
-    e.probability = static_cast<double>(k) / static_cast<double>(n_valid);
-    if (!replicated(s)) {
-      e.interval = clopper_pearson(k, n_valid, s.confidence);
-    } else {
-      std::vector<double> ps;
-      for (std::size_t g = 0; g < reps; ++g)
-        if (valid[g]) ps.push_back(static_cast<double>(counts[g][j]) / static_cast<double>(valid[g]));
-      e.interval = replicate_interval(ps, e.probability, s.confidence);
-      e.interval.lo = std::max(0.0, e.interval.lo), e.interval.hi = std::min(1.0, e.interval.hi);
+    std::size_t n_valid = 0;
+    for (auto v : valid) n_valid += v;
+    std::vector<ProbabilityEstimate> out;
+    for (std::size_t j = 0; j < m + (extra_ ? 1 : 0); ++j) {
+      std::size_t k = 0;
+      for (std::size_t g = 0; g < reps; ++g) k += counts[g][j];
+      ProbabilityEstimate e;
+      e.level_m = j < m ? levels_[j] : *extra_;
+      e.probability = static_cast<double>(k) / static_cast<double>(n_valid);
+      if (!replicated(s)) {
+        e.interval = clopper_pearson(k, n_valid, s.confidence);
+      } else {
+        std::vector<double> ps;
+        for (std::size_t g = 0; g < reps; ++g)
+          if (valid[g]) ps.push_back(static_cast<double>(counts[g][j]) / static_cast<double>(valid[g]));
+        e.interval = replicate_interval(ps, e.probability, s.confidence);
+        e.interval.lo = std::max(0.0, e.interval.lo), e.interval.hi = std::min(1.0, e.interval.hi);
+      }
+      out.push_back(e);
     }
-    out.push_back(e);
+    return out;
   }
-  return out;
-}
+
+ private:
+  static constexpr std::size_t chunk = std::size_t{1} << 16;
+  const SampleTable& t_;
+  std::vector<double> levels_;
+  std::optional<double> extra_;
+  double inv_step_ = 0;
+  std::vector<std::pair<std::size_t, std::size_t>> chunks_;  // (group, first sample)
+  std::vector<std::vector<std::size_t>> below_;
+};
 
 }  // namespace
 
@@ -259,18 +280,40 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepSettings& settings, cons
       if (!any) r.warnings.push_back(fmt::format("replicate {} has no valid sample: its intervals use fewer replicates", g));
     }
 
+  // The five summaries and the exceedance counts as tasks: the required height first, since the
+  // exceedance levels come from its quantiles; its chunks then fill the threads beside the other summaries.
   std::vector<OutputWork> work(sweep_output_count);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min(r.threads, sweep_output_count))
-  for (int k = 0; k < sweep_output_count; ++k) work[static_cast<std::size_t>(k)] = summarise(r.table, static_cast<SweepOutput>(k), settings);
+  std::optional<ExceedanceCounts> counts;
+  const auto required = static_cast<std::size_t>(SweepOutput::required_height_m);
+#pragma omp parallel num_threads(r.threads)
+#pragma omp single
+  {
+#pragma omp task
+    {
+      work[required] = summarise(r.table, SweepOutput::required_height_m, settings);
+      const OutputWork& hw = work[required];
+      std::vector<double> levels;
+      const int m = std::max(2, settings.exceedance_points);
+      for (int j = 0; j < m; ++j) levels.push_back(hw.level_lo + (hw.level_hi - hw.level_lo) * j / (m - 1.0));
+      levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+      counts.emplace(r.table, std::move(levels), settings.dam_height_m);
+      for (std::size_t c = 0; c < counts->chunk_count(); ++c) {
+#pragma omp task
+        counts->count(c);
+      }
+    }
+    for (std::size_t k = 0; k < work.size(); ++k) {
+      if (k == required) continue;
+#pragma omp task
+      work[k] = summarise(r.table, static_cast<SweepOutput>(k), settings);
+    }
+  }
   for (const auto& w : work) r.outputs.push_back(w.summary);
-
-  const OutputWork& hw = work[static_cast<std::size_t>(SweepOutput::required_height_m)];
-  std::vector<double> levels;
-  const int m = std::max(2, settings.exceedance_points);
-  for (int j = 0; j < m; ++j) levels.push_back(hw.level_lo + (hw.level_hi - hw.level_lo) * j / (m - 1.0));
-  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
-  r.exceedance = exceedance(r.table, levels, settings, r.threads);
-  if (settings.dam_height_m) r.overflow = exceedance(r.table, {*settings.dam_height_m}, settings, r.threads).front();
+  r.exceedance = counts->estimates(settings);
+  if (settings.dam_height_m) {
+    r.overflow = r.exceedance.back();
+    r.exceedance.pop_back();
+  }
   r.seconds_statistics = seconds_since(t1);
 
   if (settings.sensitivity) {
