@@ -281,18 +281,20 @@ void UnitSampler::fill_mc(std::size_t g, double* u, const std::vector<char>& nor
 
 namespace {
 
-// Rank correlation on standard normal scores (mc): z_c <- sum_l L(c, l) z_l over l <= c for the columns
+// Rank correlation on standard normal scores: z_c <- sum_l L(c, l) z_l over l <= c for the columns
 // `cols`, L the Cholesky factor of the score correlation (ordered like `cols`); the first column is left
-// as it is (L00 = 1). In place, last column first, so every row reads the scores before the update.
-void correlate_scores(double* z, std::size_t n, const std::vector<std::size_t>& cols, const Eigen::MatrixXd& L) {
+// as it is (L00 = 1), and its scores are read from `z0` (nullptr: from its column). In place, last column
+// first, so every row reads the scores before the update; the sum in gaussian_copula's order (l = 0 .. c,
+// from 0), so that both give the same bits.
+void correlate_scores(double* z, std::size_t n, const std::vector<std::size_t>& cols, const Eigen::MatrixXd& L,
+                      const double* z0 = nullptr) {
+  const double* first = z0 ? z0 : z + cols[0] * n;
   for (std::size_t c = cols.size(); c-- > 1;) {
     double* zc = z + cols[c] * n;
-    const double lcc = L(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c));
-    for (std::size_t i = 0; i < n; ++i) zc[i] *= lcc;
-    for (std::size_t l = 0; l < c; ++l) {
-      const double lcl = L(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(l));
-      const double* zl = z + cols[l] * n;
-      for (std::size_t i = 0; i < n; ++i) zc[i] += lcl * zl[i];
+    for (std::size_t i = 0; i < n; ++i) {
+      double v = L(static_cast<Eigen::Index>(c), 0) * first[i];
+      for (std::size_t l = 1; l <= c; ++l) v += L(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(l)) * z[cols[l] * n + i];
+      zc[i] = v;
     }
   }
 }
@@ -501,6 +503,34 @@ void RunningMoments::merge(const RunningMoments& o) {
   min = std::min(min, o.min), max = std::max(max, o.max);
 }
 
+namespace {
+
+// gaussian_copula, but leaving the normal scores in place of the points for Distribution::
+// quantiles_of_scores (x = F^-1(Phi(z)) with no Phi and no second Phi^-1 for an untruncated normal or
+// lognormal input). The first column keeps its points unless `first_as_score` (where its law needs
+// Phi(z) anyway, the points themselves are cheaper and exact). The inputs are those of gaussian_copula
+// followed by Distribution::quantiles up to the rounding of the Phi^-1(Phi(v)) round trip skipped here
+// (~1e-16 relative; its clamp of Phi(v) to [2^-60, 1 - 2^-53] lies within the quantile's own clamp).
+void gaussian_copula_scores(double* u, std::size_t n, const std::vector<std::size_t>& cols, const Eigen::MatrixXd& L,
+                            bool first_as_score) {
+  const std::size_t m = cols.size();
+  if (m < 2) return;
+  thread_local std::vector<double> z0;
+  double* first = u + cols[0] * n;
+  if (!first_as_score) {
+    z0.resize(n);
+    first = z0.data();
+  }
+  for (std::size_t i = 0; i < n; ++i) first[i] = gsl_cdf_ugaussian_Pinv(u[cols[0] * n + i]);
+  for (std::size_t c = 1; c < m; ++c) {
+    double* uc = u + cols[c] * n;
+    for (std::size_t i = 0; i < n; ++i) uc[i] = gsl_cdf_ugaussian_Pinv(uc[i]);
+  }
+  correlate_scores(u, n, cols, L, first);
+}
+
+}  // namespace
+
 int sweep_thread_count(const SamplingOptions& options) {
   return options.threads > 0 ? options.threads : omp_get_max_threads();
 }
@@ -559,12 +589,20 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
   // mc: normal and lognormal inputs, and every correlated one, are drawn as standard normal scores z
   // (x = mean + sd z, e^(mu + sigma z), or F^-1(Phi(z)): Distribution::quantiles_of_scores), so the
   // copula needs no Phi^-1 and an untruncated normal or lognormal input no Phi^-1 either.
+  // qmc: the copula's columns leave its normal scores (gaussian_copula_scores) the same way.
   const bool mc = options.method == SamplingMethod::mc;
   std::vector<char> score_col(d, 0);
-  if (mc) {
+  if (mc)
     for (std::size_t j = 0; j < d; ++j)
       score_col[j] = marginals[j].kind == DistributionKind::normal || marginals[j].kind == DistributionKind::lognormal;
-    for (std::size_t c : corr_cols) score_col[c] = 1;
+  bool first_as_score = false;
+  if (options.method != SamplingMethod::lhs && copula_cols.size() > 1) {
+    for (std::size_t c : copula_cols) score_col[c] = 1;
+    if (!mc) {
+      const Distribution& f = marginals[copula_cols[0]];
+      first_as_score = !f.truncated && (f.kind == DistributionKind::normal || f.kind == DistributionKind::lognormal);
+      score_col[copula_cols[0]] = first_as_score;
+    }
   }
 
   SampleTable t;
@@ -604,7 +642,7 @@ SampleTable draw_and_evaluate(const std::vector<Distribution>& marginals, const 
           sampler.fill(g, u.data());
           if (!corr_cols.empty()) {
             if (options.method == SamplingMethod::lhs) iman_conover(u.data(), n, corr_cols, score_corr, options.seed, g);
-            else gaussian_copula(u.data(), n, copula_cols, copula_corr);
+            else gaussian_copula_scores(u.data(), n, copula_cols, copula_l, first_as_score);
           }
         }
       } catch (const std::exception& e) {
