@@ -133,13 +133,15 @@ class Engine::Impl {
   std::vector<int> nbr;
   std::vector<double> hx, hy, hz;  // tangential history per pair entry
   std::vector<std::size_t> blk;  // block b: rows and grains [blk[b], blk[b+1])
-  // block claims of the current phase (epoch stamps, one cache line each): a block is done by the thread whose
-  // exchange first writes the phase's epoch
-  struct alignas(64) Claim {
-    std::atomic<long> epoch{-1};
+  // the next block of thread t's share in the current phase (one cache line each, taken with fetch_add by t and,
+  // once their own share is done, by the other threads); above every share between regions (arm_blocks)
+  struct alignas(64) NextBlock {
+    std::atomic<int> v{1 << 30};
   };
-  Claim claim[max_blocks];
-  long epoch = 0;  // phases handed out so far (every thread counts the same phases)
+  NextBlock next_block[max_threads];
+  void arm_blocks() {
+    for (auto& nb : next_block) nb.v.store(1 << 30, std::memory_order_relaxed);
+  }
   bool step_sense = false;  // the step barrier's sense after the last region
   // base and plate history per grain (3 comps each; 2-D uses x, z)
   std::vector<double> bhx, bhy, bhz;
@@ -181,10 +183,10 @@ class Engine::Impl {
   // stable counting sort, and permute every per-grain array; old_of then maps to the indices of the last list
   // (tangential history and the work split carry over).
   void reorder(const std::vector<std::size_t>& key, std::size_t nkey);
-  // Run f(b) for the blocks of one phase (epoch ep) that thread t of T claims: first its own share of the blocks
+  // Run f(b) for the blocks of one phase that thread t of T takes: first its own share of the blocks
   // [nblk t / T, nblk (t + 1) / T) in order (the same blocks every step: their data stays in t's cache), then
-  // other threads' blocks from the end of their share (dynamic balancing). Each block is done exactly once.
-  template <class F> void for_blocks(int t, int T, long ep, F&& f);
+  // what is left of the other threads' shares (dynamic balancing). Each block is done exactly once.
+  template <class F> void for_blocks(int t, int T, F&& f);
   StepBarrier step_barrier;
   long error_step = -1;
   std::string error;
@@ -544,22 +546,20 @@ void Engine::Impl::reorder(const std::vector<std::size_t>& key, std::size_t nkey
   old_of.swap(o);
 }
 
-template <class F> void Engine::Impl::for_blocks(int t, int T, long ep, F&& f) {
+template <class F> void Engine::Impl::for_blocks(int t, int T, F&& f) {
   if (!multi) {
     if (t == 0) f(0);
     return;
   }
   const int B = nblk;
-  auto take = [&](int b) {
-    return claim[b].epoch.load(std::memory_order_relaxed) != ep &&
-           claim[b].epoch.exchange(ep, std::memory_order_relaxed) != ep;
-  };
-  for (int b = B * t / T, e = B * (t + 1) / T; b < e; ++b)
-    if (take(b)) f(b);
-  for (int k = 1; k < T; ++k) {  // help the others: their last blocks first, until one is taken
-    const int u = (t + k) % T;
-    for (int b = B * (u + 1) / T - 1, s = B * u / T; b >= s; --b) {
-      if (!take(b)) break;
+  // Thread t resets its own counter at the start of the phase; a thread that takes from it before that sees the
+  // value left by the last phase (past the end of the share: nothing to take), so every block is done once.
+  next_block[t].v.store(B * t / T, std::memory_order_relaxed);
+  for (int k = 0; k < T; ++k) {  // own share first, then help the others
+    const int u = (t + k) % T, end = B * (u + 1) / T;
+    for (;;) {
+      const int b = next_block[u].v.fetch_add(1, std::memory_order_relaxed);
+      if (b >= end) break;
       f(b);
     }
   }
@@ -840,16 +840,15 @@ template <bool BUD> void Engine::Impl::finish_forces() {
 // One force evaluation on its own (before the first step, after plates or grains changed).
 template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
   if (row_contacts.size() != g.size()) row_contacts.assign(g.size(), 0);
-  const long ep0 = epoch;
+  arm_blocks();
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), T = omp_get_num_threads();
-    for_blocks(t, T, ep0, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
+    for_blocks(t, T, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
 #pragma omp barrier
     // no kick: the forces of the current positions only
-    for_blocks(t, T, ep0 + 1, [&](int b) { grain_pass<D, PX, FR, BUD>(b, false); });
+    for_blocks(t, T, [&](int b) { grain_pass<D, PX, FR, BUD>(b, false); });
   }
-  epoch = ep0 + 2;
   finish_forces<BUD>();
 }
 
@@ -989,20 +988,20 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
     const bool had_error = !error.empty();  // a runaway overlap of an earlier force evaluation
     const long s0 = s, steps0 = stats.steps;
     const bool drifted0 = drifted;
-    long s_end = s0, ep_end = epoch;
+    long s_end = s0;
     bool sense_end = step_sense;
+    arm_blocks();
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num(), T = omp_get_num_threads();
       bool sense = step_sense;  // this thread's barrier sense (the same in every thread)
       long ls = s0, lsteps = steps0;
-      long ep = epoch;  // this thread's count of the phases handed out (the same in every thread)
       bool pending = drifted0;
       for (;;) {
         if (pending) {  // forces of step lsteps (a rebuild, if one was due, is done)
-          for_blocks(t, T, ep++, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
+          for_blocks(t, T, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
           if (T > 1) step_barrier.wait(T, sense);
-          for_blocks(t, T, ep++, [&](int b) { grain_pass<D, PX, FR, BUD>(b, true); });
+          for_blocks(t, T, [&](int b) { grain_pass<D, PX, FR, BUD>(b, true); });
           if (T > 1) step_barrier.wait(T, sense);
           const bool err = had_error || overlap_exceeded();
           if (t == 0) finish_forces<BUD>();
@@ -1025,7 +1024,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           if (!(part[0].dev <= w)) w = part[0].dev;  // a NaN propagates
           b |= part[0].bad, vv = std::max(vv, part[0].v2);
         } else {
-          for_blocks(t, T, ep++, [&](int q) { drift_pass<D, PX, true>(q); });
+          for_blocks(t, T, [&](int q) { drift_pass<D, PX, true>(q); });
           if (T > 1) step_barrier.wait(T, sense);
           const double inf = std::numeric_limits<double>::infinity();
           double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};  // the box of all displacements
@@ -1048,10 +1047,10 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           break;
         }
       }
-      if (t == 0) s_end = ls, ep_end = ep, sense_end = sense;
+      if (t == 0) s_end = ls, sense_end = sense;
     }
     s = s_end;
-    epoch = ep_end, step_sense = sense_end;
+    step_sense = sense_end;
     drifted = leave == Leave::guard || leave == Leave::rebuild;
     switch (leave) {
       case Leave::done: break;
