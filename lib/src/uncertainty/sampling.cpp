@@ -515,7 +515,7 @@ void gaussian_copula_scores(double* u, std::size_t n, const std::vector<std::siz
                             bool first_as_score) {
   const std::size_t m = cols.size();
   if (m < 2) return;
-  thread_local std::vector<double> z0;
+  thread_local SampleColumn z0;  // huge pages, as the other scratch
   double* first = u + cols[0] * n;
   if (!first_as_score) {
     z0.resize(n);
