@@ -6,9 +6,11 @@
 // wall and gates) with mu_w. Velocity-Verlet integration (as LAMMPS nve/sphere); spheres: I = 0.4 m r^2.
 // Gravity in the chute frame: (g sin zeta, 0, -g cos zeta).
 // Speed: structure of arrays, half Verlet list with skin built from a cell list and rebuilt only when a
-// grain has moved more than skin/2 relative to the mean displacement, OpenMP over pairs with per-thread
-// force buffers reduced in a fixed order (results identical for a given seed and thread count), and
-// compile-time variants for 2-D/3-D, periodic x or not, frictional or frictionless grains.
+// grain has moved more than skin/2 relative to the mean displacement, and compile-time variants for 2-D/3-D,
+// periodic x or not, frictional or frictionless grains. OpenMP: with 2+ threads the work is cut into blocks fixed
+// by the grain count, each with its own force buffer, handed to whichever thread is free and combined in block
+// order, so results are identical for a given seed with 2, 3, ... threads (and, with 1 thread, identical to
+// the single-thread engine); see manuals/dem.md "Threads".
 #pragma once
 
 #include <cstdint>
