@@ -167,7 +167,11 @@ class Engine::Impl {
     double lo[3] = {}, hi[3] = {};  // drift (2+ threads): bounding box of the displacements since the rebuild [m]
     bool bad = false;              // drift: a z outside [-d, z_lost], a NaN or inf
   };
+  // part[b]: block b's drift results (and in 1-thread runs its force results too); fpart[p][b]: its force-pass
+  // results of the steps with parity p (2+ threads fuse the grain pass with the next drift, so the next pair
+  // pass may begin while a thread still reads the last one's results: two sets).
   Part part[max_blocks];
+  Part fpart[2][max_blocks];
   std::vector<ContactRecord> records[max_blocks];
   std::vector<int> row_contacts;  // contacts per neighbour-list row at the last force pass (work split)
   // Block b's rows can add to grains of chunk c (grains [8c, 8c + 8), one cache line of a force buffer):
@@ -225,13 +229,14 @@ class Engine::Impl {
   template <int D, bool PX, bool FR, bool BUD> void forces();
   // The pieces of a step, run by every thread t of a parallel region (a barrier between consecutive pieces):
   // (each of block b: its rows, its grains)
-  template <int D, bool PX, bool FR, bool BUD> void pair_pass(int b);  // grain-grain contacts of b's rows
-  template <int D, bool PX, bool FR, bool BUD> void grain_pass(int b, bool kick);  // sums, walls, gravity, kick
+  // (force results into fpart[par][b])
+  template <int D, bool PX, bool FR, bool BUD> void pair_pass(int b, int par);  // grain-grain contacts of b's rows
+  template <int D, bool PX, bool FR, bool BUD> void grain_pass(int b, bool kick, int par);  // sums, walls, gravity, kick
   // first half kick, drift, guard data, displacement sums (and with BOX their bounding box)
   template <int D, bool PX, bool BOX> void drift_pass(int b);
   template <int D> void deviation_pass();            // 1 thread: largest deviation from the mean displacement
-  template <bool BUD> void finish_forces();          // combine the force passes' partial results (one thread)
-  bool overlap_exceeded() const;                     // the largest overlap of the last force pass > the limit
+  template <bool BUD> void finish_forces(int par);   // combine the force passes' partial results (one thread)
+  bool overlap_exceeded(int par) const;              // the largest overlap of the last force pass > the limit
   template <int D, bool PX, bool FR, bool BUD> void run(long n);
   void check_state(long step_index);
   double grain_energy(std::size_t i) const;  // 1/2 m v^2 + 1/2 I w^2 + potential_energy(i) of grain i [J]
@@ -567,7 +572,7 @@ template <class F> void Engine::Impl::for_blocks(int t, int T, F&& f) {
 
 // ---- forces -----------------------------------------------------------------------------------------
 // Grain-grain contacts of block b's rows into b's own force buffers (each pair once; forces on both grains).
-template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int b) {
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int b, int par) {
   const double Lx = cfg.length_x_m, Ly = cfg.width_y_m;
   const double dt = cfg.dt_s;
   const bool fixed_k = cfg.grains.kn_n_m > 0;
@@ -695,13 +700,13 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int b)
     }
     row_nc[i] = static_cast<int>(ncontact - nc_before);
   }
-  Part& P = part[b];
+  Part& P = fpart[par][b];
   P.max_ov = max_ov, P.worst_id = worst_id, P.diss = diss, P.contacts = ncontact;
 }
 
 // Grains of block b (after every pair_pass): the buffers summed in block order, then walls and gravity (per
 // grain: deterministic), and with `kick` the second half kick of velocity Verlet.
-template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int b, bool kick) {
+template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int b, bool kick, int par) {
   const double hdt = 0.5 * cfg.dt_s;
   const double dt = cfg.dt_s;
   const bool fixed_k = cfg.grains.kn_n_m > 0;
@@ -709,7 +714,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int b
   const double ktk = cfg.grains.kt_over_kn, mu_b = cfg.mu_b, mu_w = cfg.mu_w;
   const double bf = beta_fac;
   const std::size_t np = plates.size();
-  Part& P = part[b];
+  Part& P = fpart[par][b];
   double max_ov = P.max_ov, diss = P.diss;  // continued from this block's pair pass
   std::int64_t worst_id = P.worst_id;
   const double* X = g.x.data();
@@ -812,13 +817,14 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int b
   P.max_ov = max_ov, P.worst_id = worst_id, P.diss = diss;
 }
 
-bool Engine::Impl::overlap_exceeded() const {
+bool Engine::Impl::overlap_exceeded(int par) const {
   double mo = 0;
-  for (int b = 0; b < nblk; ++b) mo = std::max(mo, part[b].max_ov);
+  for (int b = 0; b < nblk; ++b) mo = std::max(mo, fpart[par][b].max_ov);
   return mo / cfg.grains.d_m > cfg.max_overlap_over_d;
 }
 
-template <bool BUD> void Engine::Impl::finish_forces() {
+template <bool BUD> void Engine::Impl::finish_forces(int par) {
+  const Part* part = fpart[par];
   double mo = 0;
   std::size_t nc = 0;
   std::int64_t worst = -1;
@@ -844,12 +850,12 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::forces() {
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), T = omp_get_num_threads();
-    for_blocks(t, T, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
+    for_blocks(t, T, [&](int b) { pair_pass<D, PX, FR, BUD>(b, 0); });
 #pragma omp barrier
     // no kick: the forces of the current positions only
-    for_blocks(t, T, [&](int b) { grain_pass<D, PX, FR, BUD>(b, false); });
+    for_blocks(t, T, [&](int b) { grain_pass<D, PX, FR, BUD>(b, false, 0); });
   }
-  finish_forces<BUD>();
+  finish_forces<BUD>(0);
 }
 
 void Engine::Impl::check_state(long step_index) {
@@ -960,9 +966,10 @@ template <int D> void Engine::Impl::deviation_pass() {
 // The step loop. One parallel region runs many steps. One thread: one block, the drift, the deviation from the
 // mean displacement (the rebuild test), the pair pass and the grain pass in turn. 2+ threads: each phase is
 // cut into the work blocks (blk), handed out by for_blocks (a thread first takes its own share, then helps
-// the others: dynamic balancing; the result does not depend on who did which block), with three barriers per
-// step (after the drift: the rebuild and guard decision from the blocks' displacement boxes; after the pair
-// pass: every force buffer complete; after the grain pass: the overlap decision). The rebuild test of 2+
+// the others: dynamic balancing; the result does not depend on who did which block), with two barriers per
+// step (after the pair pass: every force buffer complete; after the grain pass, which also does the next
+// step's drift of the same block: the overlap, rebuild and guard decisions from the blocks' partial results;
+// a step that leaves the region after its forces drifts in a phase of its own). The rebuild test of 2+
 // threads is the bounding box of the displacements since the rebuild: a diagonal <= skin means no pair has
 // moved closer by more than the skin (the 1-thread test, every displacement within skin/2 of the mean, means
 // the same; the box needs no second pass over the grains). Every thread takes the same decisions from the same
@@ -998,14 +1005,22 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
       long ls = s0, lsteps = steps0;
       bool pending = drifted0;
       for (;;) {
+        bool drift_done = false;
         if (pending) {  // forces of step lsteps (a rebuild, if one was due, is done)
-          for_blocks(t, T, [&](int b) { pair_pass<D, PX, FR, BUD>(b); });
+          const int par = static_cast<int>(lsteps & 1);
+          for_blocks(t, T, [&](int b) { pair_pass<D, PX, FR, BUD>(b, par); });
           if (T > 1) step_barrier.wait(T, sense);
-          for_blocks(t, T, [&](int b) { grain_pass<D, PX, FR, BUD>(b, true); });
+          // 2+ threads: a block's grain pass and the next step's drift of its grains in one go (they need only
+          // these grains' forces), when the loop would go on to that drift
+          const bool fuse = multi && !had_error && (lsteps & 255) != 0 && ls < nsteps;
+          for_blocks(t, T, [&](int b) {
+            grain_pass<D, PX, FR, BUD>(b, true, par);
+            if (fuse) drift_pass<D, PX, true>(b);
+          });
           if (T > 1) step_barrier.wait(T, sense);
-          const bool err = had_error || overlap_exceeded();
-          if (t == 0) finish_forces<BUD>();
-          if (err) {
+          const bool err = had_error || overlap_exceeded(par);
+          if (t == 0) finish_forces<BUD>(par);
+          if (err) {  // (with fuse the grains have made one more drift: the run stops anyway)
             if (t == 0) leave = Leave::overlap;
             break;
           }
@@ -1014,8 +1029,9 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
             break;
           }
           pending = false;
+          drift_done = fuse;
         }
-        if (ls >= nsteps) break;  // Leave::done
+        if (!drift_done && ls >= nsteps) break;  // Leave::done
         double w = 0, vv = 0;
         bool b = false;
         if (!multi) {
@@ -1024,8 +1040,10 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           if (!(part[0].dev <= w)) w = part[0].dev;  // a NaN propagates
           b |= part[0].bad, vv = std::max(vv, part[0].v2);
         } else {
-          for_blocks(t, T, [&](int q) { drift_pass<D, PX, true>(q); });
-          if (T > 1) step_barrier.wait(T, sense);
+          if (!drift_done) {
+            for_blocks(t, T, [&](int q) { drift_pass<D, PX, true>(q); });
+            if (T > 1) step_barrier.wait(T, sense);
+          }
           const double inf = std::numeric_limits<double>::infinity();
           double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};  // the box of all displacements
           for (int q = 0; q < nblk; ++q) {
