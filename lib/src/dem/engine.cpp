@@ -225,7 +225,10 @@ class Engine::Impl {
     return v;
   }
 
-  template <int D, bool PX, bool FR> void rebuild();
+  // (with `reorder_grains` and 2+ threads: re-order the grains first; the step loop asks for it at the rebuilds
+  // it triggers itself, not at those forced by grains added or removed, which the standing jump asks for every
+  // few tens of steps)
+  template <int D, bool PX, bool FR> void rebuild(bool reorder_grains = false);
   template <int D, bool PX, bool FR, bool BUD> void forces();
   // The pieces of a step, run by every thread t of a parallel region (a barrier between consecutive pieces):
   // (each of block b: its rows, its grains)
@@ -308,7 +311,7 @@ void Engine::Impl::throw_energy(long step_index, double ke_j, double bound_j, st
 }
 
 // ---- neighbour list -----------------------------------------------------------------------------------
-template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
+template <int D, bool PX, bool FR> void Engine::Impl::rebuild(bool reorder_grains) {
   const std::size_t n = g.size();
   const double Lx = cfg.length_x_m, Ly = cfg.width_y_m;
   for (std::size_t i = 0; i < n; ++i) {
@@ -352,7 +355,7 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild() {
     iy = 0;
     if constexpr (D == 3) iy = std::clamp(static_cast<int>(g.y[k] / csy), 0, ncy - 1);
   };
-  if (threads > 1) {  // 2+ threads: grains re-ordered column by column (x-major cells), see reorder()
+  if (threads > 1 && reorder_grains) {  // 2+ threads: grains re-ordered column by column (x-major cells), see reorder()
     std::vector<std::size_t> key(n);
     for (std::size_t k = 0; k < n; ++k) {
       int ix, iy, iz;
@@ -1085,13 +1088,13 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
         }
         if (n > 0 && !(worst <= half_skin2)) {
           if (!std::isfinite(worst)) check_state(stats.steps);
-          rebuild<D, PX, FR>();
+          rebuild<D, PX, FR>(true);
         }
         break;
       }
       case Leave::rebuild:
         if (!std::isfinite(worst)) check_state(stats.steps);
-        rebuild<D, PX, FR>();
+        rebuild<D, PX, FR>(true);
         break;
       case Leave::overlap:
         check_state(stats.steps);
