@@ -54,13 +54,12 @@ constexpr int max_blocks = 32;
 
 // The barrier of the step loop (2+ threads): sense-reversing, the arrivals counted on one cache line and the
 // release on another; a waiting thread spins (pause) for a while, then sleeps on the release word (C++20
-// atomic wait: a futex), so a thread whose partner has lost its core does not hold its own for long. About a
-// third of an OpenMP barrier's cost here when both threads run (one cache-line round trip instead of libgomp's
-// generic team barrier).
+// atomic wait: a futex), so a thread whose partner has lost its core for long gives its own back. One
+// cache-line round trip when both threads run, instead of libgomp's generic team barrier (1.7 us here).
 class StepBarrier {
  public:
-  // every one of the n threads calls wait(n, its own sense, initially false) once per barrier
-  void wait(int n, bool& sense) {
+  // every one of the n threads calls wait(n, its own sense, initially false, spin) once per barrier
+  void wait(int n, bool& sense, int spin) {
     sense = !sense;
     const int want = sense ? 1 : 0;
     if (arrived_.v.fetch_add(1, std::memory_order_acq_rel) == n - 1) {
@@ -69,15 +68,20 @@ class StepBarrier {
       release_.v.notify_all();
       return;
     }
-    for (int k = 0; k < spin_count; ++k) {
+    for (int k = 0; k < spin; ++k) {
       if (release_.v.load(std::memory_order_acquire) == want) return;
       _mm_pause();
     }
     while (release_.v.load(std::memory_order_acquire) != want) release_.v.wait(1 - want, std::memory_order_acquire);
   }
 
+  // pauses before sleeping (a few ms, as libgomp's default spin): a partner preempted for a moment does not cost
+  // a futex wake-up; on a loaded machine a standing-jump run was 1.13x faster than with 1000 pauses (10-50 us).
+  // More threads than CPUs (some thread always waits for a core): the short spin, as libgomp throttles its own.
+  static constexpr int spin_long = 100000, spin_short = 1000;
+  static int spin_for(int n) { return n <= omp_get_num_procs() ? spin_long : spin_short; }
+
  private:
-  static constexpr int spin_count = 1000;  // pauses (some 10-50 us, well above a balanced step's wait) before sleeping
   struct alignas(64) Arrived {
     std::atomic<int> v{0};
   };
@@ -87,6 +91,7 @@ class StepBarrier {
   Arrived arrived_;
   Release release_;
 };
+
 // Energy blow-up guard: the kinetic energy may exceed the energy the grains can have got (released potential
 // energy + kinetic energy at start or insertion, energy conservation with dissipative contacts) only by this
 // factor, which covers the initial elastic energy and the work of moving plates.
@@ -1005,6 +1010,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
     {
       const int t = omp_get_thread_num(), T = omp_get_num_threads();
       bool sense = step_sense;  // this thread's barrier sense (the same in every thread)
+      const int spin = StepBarrier::spin_for(T);
       long ls = s0, lsteps = steps0;
       bool pending = drifted0;
       for (;;) {
@@ -1012,7 +1018,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
         if (pending) {  // forces of step lsteps (a rebuild, if one was due, is done)
           const int par = static_cast<int>(lsteps & 1);
           for_blocks(t, T, [&](int b) { pair_pass<D, PX, FR, BUD>(b, par); });
-          if (T > 1) step_barrier.wait(T, sense);
+          if (T > 1) step_barrier.wait(T, sense, spin);
           // 2+ threads: a block's grain pass and the next step's drift of its grains in one go (they need only
           // these grains' forces), when the loop would go on to that drift
           const bool fuse = multi && !had_error && (lsteps & 255) != 0 && ls < nsteps;
@@ -1020,7 +1026,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
             grain_pass<D, PX, FR, BUD>(b, true, par);
             if (fuse) drift_pass<D, PX, true>(b);
           });
-          if (T > 1) step_barrier.wait(T, sense);
+          if (T > 1) step_barrier.wait(T, sense, spin);
           const bool err = had_error || overlap_exceeded(par);
           if (t == 0) finish_forces<BUD>(par);
           if (err) {  // (with fuse the grains have made one more drift: the run stops anyway)
@@ -1045,7 +1051,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
         } else {
           if (!drift_done) {
             for_blocks(t, T, [&](int q) { drift_pass<D, PX, true>(q); });
-            if (T > 1) step_barrier.wait(T, sense);
+            if (T > 1) step_barrier.wait(T, sense, spin);
           }
           const double inf = std::numeric_limits<double>::infinity();
           double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};  // the box of all displacements
