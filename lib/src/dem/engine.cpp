@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <atomic>
+#if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
+#endif
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -70,7 +72,9 @@ class StepBarrier {
     }
     for (int k = 0; k < spin; ++k) {
       if (release_.v.load(std::memory_order_acquire) == want) return;
+#if defined(__x86_64__) || defined(__i386__)
       _mm_pause();
+#endif
     }
     while (release_.v.load(std::memory_order_acquire) != want) release_.v.wait(1 - want, std::memory_order_acquire);
   }
@@ -172,7 +176,7 @@ class Engine::Impl {
     double lo[3] = {}, hi[3] = {};  // drift (2+ threads): bounding box of the displacements since the rebuild [m]
     bool bad = false;              // drift: a z outside [-d, z_lost], a NaN or inf
   };
-  // part[b]: block b's drift results (and in 1-thread runs its force results too); fpart[p][b]: its force-pass
+  // part[b]: block b's drift results (and the 1-thread deviation); fpart[p][b]: its force-pass
   // results of the steps with parity p (2+ threads fuse the grain pass with the next drift, so the next pair
   // pass may begin while a thread still reads the last one's results: two sets).
   Part part[max_blocks];
