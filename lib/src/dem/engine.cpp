@@ -5,9 +5,6 @@
 
 #include <algorithm>
 #include <atomic>
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -53,48 +50,6 @@ constexpr int max_threads = 256;
 // depends on the grain count only, so runs with 2, 3, ... threads give identical results.
 constexpr std::size_t block_grains = 128;
 constexpr int max_blocks = 32;
-
-// The barrier of the step loop (2+ threads): sense-reversing, the arrivals counted on one cache line and the
-// release on another; a waiting thread spins (pause) for a while, then sleeps on the release word (C++20
-// atomic wait: a futex), so a thread whose partner has lost its core for long gives its own back. One
-// cache-line round trip when both threads run, instead of libgomp's generic team barrier (1.7 us here).
-class StepBarrier {
- public:
-  // every one of the n threads calls wait(n, its own sense, initially false, spin) once per barrier
-  void wait(int n, bool& sense, int spin) {
-    sense = !sense;
-    const int want = sense ? 1 : 0;
-    if (arrived_.v.fetch_add(1, std::memory_order_acq_rel) == n - 1) {
-      arrived_.v.store(0, std::memory_order_relaxed);
-      release_.v.store(sense ? 1 : 0, std::memory_order_release);
-      release_.v.notify_all();
-      return;
-    }
-    for (int k = 0; k < spin; ++k) {
-      if (release_.v.load(std::memory_order_acquire) == want) return;
-#if defined(__x86_64__) || defined(__i386__)
-      _mm_pause();
-#endif
-    }
-    while (release_.v.load(std::memory_order_acquire) != want) release_.v.wait(1 - want, std::memory_order_acquire);
-  }
-
-  // pauses before sleeping (a few ms, as libgomp's default spin): a partner preempted for a moment does not cost
-  // a futex wake-up; on a loaded machine a standing-jump run was 1.13x faster than with 1000 pauses (10-50 us).
-  // More threads than CPUs (some thread always waits for a core): the short spin, as libgomp throttles its own.
-  static constexpr int spin_long = 100000, spin_short = 1000;
-  static int spin_for(int n) { return n <= omp_get_num_procs() ? spin_long : spin_short; }
-
- private:
-  struct alignas(64) Arrived {
-    std::atomic<int> v{0};
-  };
-  struct alignas(64) Release {
-    std::atomic<int> v{0};  // the sense of the last completed barrier (0/1: an int, the futex word)
-  };
-  Arrived arrived_;
-  Release release_;
-};
 
 // Energy blow-up guard: the kinetic energy may exceed the energy the grains can have got (released potential
 // energy + kinetic energy at start or insertion, energy conservation with dissipative contacts) only by this
@@ -151,7 +106,6 @@ class Engine::Impl {
   void arm_blocks() {
     for (auto& nb : next_block) nb.v.store(1 << 30, std::memory_order_relaxed);
   }
-  bool step_sense = false;  // the step barrier's sense after the last region
   // base and plate history per grain (3 comps each; 2-D uses x, z)
   std::vector<double> bhx, bhy, bhz;
   std::vector<Plate> plates;
@@ -200,7 +154,6 @@ class Engine::Impl {
   // [nblk t / T, nblk (t + 1) / T) in order (the same blocks every step: their data stays in t's cache), then
   // what is left of the other threads' shares (dynamic balancing). Each block is done exactly once.
   template <class F> void for_blocks(int t, int T, F&& f);
-  StepBarrier step_barrier;
   long error_step = -1;
   std::string error;
   // Energy blow-up guard (check_state): energy_cap = KE + rotational + potential energy [J] of the grains at
@@ -1008,13 +961,10 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
     const long s0 = s, steps0 = stats.steps;
     const bool drifted0 = drifted;
     long s_end = s0;
-    bool sense_end = step_sense;
     arm_blocks();
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num(), T = omp_get_num_threads();
-      bool sense = step_sense;  // this thread's barrier sense (the same in every thread)
-      const int spin = StepBarrier::spin_for(T);
       long ls = s0, lsteps = steps0;
       bool pending = drifted0;
       for (;;) {
@@ -1022,7 +972,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
         if (pending) {  // forces of step lsteps (a rebuild, if one was due, is done)
           const int par = static_cast<int>(lsteps & 1);
           for_blocks(t, T, [&](int b) { pair_pass<D, PX, FR, BUD>(b, par); });
-          if (T > 1) step_barrier.wait(T, sense, spin);
+#pragma omp barrier
           // 2+ threads: a block's grain pass and the next step's drift of its grains in one go (they need only
           // these grains' forces), when the loop would go on to that drift
           const bool fuse = multi && !had_error && (lsteps & 255) != 0 && ls < nsteps;
@@ -1030,7 +980,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
             grain_pass<D, PX, FR, BUD>(b, true, par);
             if (fuse) drift_pass<D, PX, true>(b);
           });
-          if (T > 1) step_barrier.wait(T, sense, spin);
+#pragma omp barrier
           const bool err = had_error || overlap_exceeded(par);
           if (t == 0) finish_forces<BUD>(par);
           if (err) {  // (with fuse the grains have made one more drift: the run stops anyway)
@@ -1055,7 +1005,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
         } else {
           if (!drift_done) {
             for_blocks(t, T, [&](int q) { drift_pass<D, PX, true>(q); });
-            if (T > 1) step_barrier.wait(T, sense, spin);
+  #pragma omp barrier
           }
           const double inf = std::numeric_limits<double>::infinity();
           double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};  // the box of all displacements
@@ -1078,10 +1028,9 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           break;
         }
       }
-      if (t == 0) s_end = ls, sense_end = sense;
+      if (t == 0) s_end = ls;
     }
     s = s_end;
-    step_sense = sense_end;
     drifted = leave == Leave::guard || leave == Leave::rebuild;
     switch (leave) {
       case Leave::done: break;
