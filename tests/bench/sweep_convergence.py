@@ -60,6 +60,7 @@ def speed(gj, reps=5):
 def main():
     build = sys.argv[1]
     out_dir = sys.argv[2] if len(sys.argv) > 2 else "."
+    os.makedirs(out_dir, exist_ok=True)
     gj = os.path.join(build, "app", "granjump")
     lines = []
     med, inner = speed(gj)
