@@ -45,6 +45,26 @@ inline V<3> cross(V<3> a, V<3> b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a
 inline W2 cross_nf(V<2> n, V<2> f) { return {n.z * f.x - n.x * f.z}; }
 inline V<3> cross_nf(V<3> n, V<3> f) { return cross(n, f); }
 
+// A grain state's position, velocity and angular velocity columns read as V<D> / W<D> (the contact passes).
+template <int D> struct GrainView {
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+  explicit GrainView(const GrainState& g)
+      : x(g.x.data()), y(g.y.data()), z(g.z.data()), vx(g.vx.data()), vy(g.vy.data()), vz(g.vz.data()),
+        wx(g.wx.data()), wy(g.wy.data()), wz(g.wz.data()) {}
+  V<D> pos(std::size_t i) const {
+    if constexpr (D == 2) return V<2>{x[i], z[i]};
+    else return V<3>{x[i], y[i], z[i]};
+  }
+  V<D> vel(std::size_t i) const {
+    if constexpr (D == 2) return V<2>{vx[i], vz[i]};
+    else return V<3>{vx[i], vy[i], vz[i]};
+  }
+  W<D> omg(std::size_t i) const {
+    if constexpr (D == 2) return W2{wy[i]};
+    else return V<3>{wx[i], wy[i], wz[i]};
+  }
+};
+
 constexpr int max_threads = 256;
 // Work blocks of 2+ thread runs: about this many grains each (8-grain aligned), at most max_blocks; their number
 // depends on the grain count only, so runs with 2, 3, ... threads give identical results.
@@ -566,29 +586,9 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int b,
   std::int64_t worst_id = -1;
   if constexpr (BUD) records[b].clear();
   std::size_t ncontact = 0;
-  const double* X = g.x.data();
-  const double* Y = g.y.data();
-  const double* Z = g.z.data();
-  const double* VX = g.vx.data();
-  const double* VY = g.vy.data();
-  const double* VZ = g.vz.data();
-  const double* WX = g.wx.data();
-  const double* WY = g.wy.data();
-  const double* WZ = g.wz.data();
+  const GrainView<D> gv(g);
   const double* R = g.r.data();
   int* row_nc = row_contacts.data();
-  auto pos = [&](std::size_t i) {
-    if constexpr (D == 2) return V<2>{X[i], Z[i]};
-    else return V<3>{X[i], Y[i], Z[i]};
-  };
-  auto vel = [&](std::size_t i) {
-    if constexpr (D == 2) return V<2>{VX[i], VZ[i]};
-    else return V<3>{VX[i], VY[i], VZ[i]};
-  };
-  auto omg = [&](std::size_t i) {
-    if constexpr (D == 2) return W2{WY[i]};
-    else return V<3>{WX[i], WY[i], WZ[i]};
-  };
   auto add_f = [&](std::size_t i, V<D> f) {
     bfx[i] += f.x, bfz[i] += f.z;
     if constexpr (D == 3) bfy[i] += f.y;
@@ -598,12 +598,12 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int b,
     else btx[i] += w.x, bty[i] += w.y, btz[i] += w.z;
   };
   for (std::size_t i = blk[b]; i < blk[b + 1]; ++i) {
-    const V<D> pi_ = pos(i);
+    const V<D> pi_ = gv.pos(i);
     const double ri = R[i];
     const std::size_t nc_before = ncontact;
     for (std::size_t k = row_start[i]; k < row_start[i + 1]; ++k) {
       const std::size_t j = static_cast<std::size_t>(nbr[k]);
-      V<D> d = pi_ - pos(j);
+      V<D> d = pi_ - gv.pos(j);
       if constexpr (PX) {
         if (d.x > 0.5 * Lx) d.x -= Lx;
         else if (d.x < -0.5 * Lx) d.x += Lx;
@@ -629,7 +629,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int b,
       const double meff = 1.0 / (inv_m[i] + inv_m[j]);
       const double kn = fixed_k ? kn_fixed : 2.0 * E * ri * R[j] / rs;  // series k_n (sec. 2.1)
       const double cn = 2.0 * std::sqrt(meff * kn) * bf;                 // dashpot from e
-      const V<D> vrel = vel(i) - vel(j);
+      const V<D> vrel = gv.vel(i) - gv.vel(j);
       const double vn = dot(vrel, nrm);
       double fn = kn * delta - cn * vn;  // [N], repulsive positive
       if (fn < 0) fn = 0;                 // no attractive normal force
@@ -637,7 +637,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::pair_pass(int b,
       V<D> F = fn * nrm;
       if constexpr (FR) {
         const V<D> vt0 = vrel - vn * nrm;
-        const V<D> vt = vt0 - cross(ri * omg(i) + R[j] * omg(j), nrm);
+        const V<D> vt = vt0 - cross(ri * gv.omg(i) + R[j] * gv.omg(j), nrm);
         V<D> xi;
         if constexpr (D == 2) xi = V<2>{hx[k], hz[k]};
         else xi = V<3>{hx[k], hy[k], hz[k]};
@@ -682,23 +682,10 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int b
   Part& P = fpart[par][b];
   double max_ov = P.max_ov, diss = P.diss;  // continued from this block's pair pass
   std::int64_t worst_id = P.worst_id;
-  const double* X = g.x.data();
-  const double* Z = g.z.data();
-  const double* VX = g.vx.data();
-  const double* VY = g.vy.data();
-  const double* VZ = g.vz.data();
-  const double* WX = g.wx.data();
-  const double* WY = g.wy.data();
-  const double* WZ = g.wz.data();
+  const GrainView<D> gv(g);
+  const double* X = gv.x;
+  const double* Z = gv.z;
   const double* R = g.r.data();
-  auto vel = [&](std::size_t i) {
-    if constexpr (D == 2) return V<2>{VX[i], VZ[i]};
-    else return V<3>{VX[i], VY[i], VZ[i]};
-  };
-  auto omg = [&](std::size_t i) {
-    if constexpr (D == 2) return W2{WY[i]};
-    else return V<3>{WX[i], WY[i], WZ[i]};
-  };
   const std::size_t lo = blk[b], hi = blk[b + 1];
   const double* bp[max_blocks][6];  // the blocks' force buffers
   for (int u = 0; u < nblk; ++u)
@@ -719,13 +706,13 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::grain_pass(int b
                     std::int64_t wall_id) {
       // grain-wall contact: same normal law, the grain's own mass as effective mass
       const double cn = 2.0 * std::sqrt(m * kn) * bf;
-      const V<D> vrel = vel(i);
+      const V<D> vrel = gv.vel(i);
       const double vn = dot(vrel, nrm);
       double fn = kn * delta - cn * vn;
       if (fn < 0) fn = 0;
       if constexpr (BUD) diss += (fn > 0 ? cn * vn * vn : kn * delta * vn) * dt;
       V<D> F = fn * nrm;
-      const V<D> vt = vrel - vn * nrm - cross(ri * omg(i), nrm);
+      const V<D> vt = vrel - vn * nrm - cross(ri * gv.omg(i), nrm);
       V<D> xi;
       if constexpr (D == 2) xi = V<2>{h0, h2};
       else xi = V<3>{h0, h1, h2};
