@@ -8,6 +8,10 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <thread>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 #include "granjump/core/errors.h"
 
@@ -65,11 +69,42 @@ template <int D> struct GrainView {
   }
 };
 
+// One poll of a spin wait: a pause, after `spin_limit` polls a yield.
+constexpr int spin_limit = 4000;  // about 0.1 ms of pauses here
+inline void spin_pause(int polls) {
+  if (polls >= spin_limit) std::this_thread::yield();
+#if defined(__x86_64__) || defined(__i386__)
+  else _mm_pause();
+#endif
+}
+
+// Barrier of the step loop's parallel region: a counter and a generation, each on its own cache line; the last
+// thread to arrive resets the counter and advances the generation, the others spin (spin_pause). Used only with
+// no more threads than cores (else run() uses libgomp's barrier, which sleeps).
+class SpinBarrier {
+ public:
+  void reset(int threads) { n_ = threads, arrived_.store(0); }
+  void wait() {
+    const unsigned g = gen_.load(std::memory_order_relaxed);  // cannot advance before this thread arrives
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == n_ - 1) {
+      arrived_.store(0, std::memory_order_relaxed);
+      gen_.store(g + 1, std::memory_order_release);
+      return;
+    }
+    for (int k = 0; gen_.load(std::memory_order_acquire) == g; ++k) spin_pause(k);
+  }
+
+ private:
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<unsigned> gen_{0};
+  int n_ = 1;
+};
+
 constexpr int max_threads = 256;
 // Work blocks of 2+ thread runs: about this many grains each (8-grain aligned), at most max_blocks; their number
 // depends on the grain count only, so runs with 2, 3, ... threads give identical results.
 constexpr std::size_t block_grains = 128;
-constexpr int max_blocks = 32;
+constexpr int max_blocks = 32;  // (a block set fits a 32-bit mask: dep_mask)
 
 // Energy blow-up guard: the kinetic energy may exceed the energy the grains can have got (released potential
 // energy + kinetic energy at start or insertion, energy conservation with dissipative contacts) only by this
@@ -117,14 +152,34 @@ class Engine::Impl {
   std::vector<int> nbr;
   std::vector<double> hx, hy, hz;  // tangential history per pair entry
   std::vector<std::size_t> blk;  // block b: rows and grains [blk[b], blk[b+1])
-  // the next block of thread t's share in the current phase (one cache line each, taken with fetch_add by t and,
-  // once their own share is done, by the other threads); above every share between regions (arm_blocks)
+  // next_block[q][t]: the next block of thread t's share in the current phase of counter set q (0: pair passes
+  // and drifts, 1: the step loop's grain passes, which may begin while another thread still takes pair blocks);
+  // one cache line each, taken with fetch_add by t and, once their own share is done, by the other threads; above
+  // every share between regions (arm_blocks)
   struct alignas(64) NextBlock {
     std::atomic<int> v{1 << 30};
   };
-  NextBlock next_block[max_threads];
+  NextBlock next_block[2][max_threads];
   void arm_blocks() {
-    for (auto& nb : next_block) nb.v.store(1 << 30, std::memory_order_relaxed);
+    for (auto& q : next_block)
+      for (auto& nb : q) nb.v.store(1 << 30, std::memory_order_relaxed);
+  }
+  SpinBarrier step_barrier;  // the step loop's barriers (run())
+  // Step loop, 2+ threads on as many cores: no barrier between the pair and the grain pass. pair_done[b] = the
+  // stamp of the last pair pass of block b (stored when it is complete); block b's grain pass waits until every
+  // block of dep_mask[b] (b and the blocks whose rows add to b's grains, i.e. read their positions) has this
+  // step's stamp, so its sums are complete and its drift moves no grain another block's pair pass still reads.
+  struct alignas(64) Stamp {
+    std::atomic<long> v{0};
+  };
+  Stamp pair_done[max_blocks];
+  std::uint32_t dep_mask[max_blocks] = {};
+  long pair_stamp = 0;  // the last stamp handed out
+  void wait_pairs(int b, long stamp) const {
+    for (std::uint32_t m = dep_mask[b]; m != 0; m &= m - 1) {
+      const auto& f = pair_done[__builtin_ctz(m)].v;
+      for (int k = 0; f.load(std::memory_order_acquire) < stamp; ++k) spin_pause(k);
+    }
   }
   // base and plate history per grain (3 comps each; 2-D uses x, z)
   std::vector<double> bhx, bhy, bhz;
@@ -150,10 +205,10 @@ class Engine::Impl {
     double lo[3] = {}, hi[3] = {};  // drift (2+ threads): bounding box of the displacements since the rebuild [m]
     bool bad = false;              // drift: a z outside [-d, z_lost], a NaN or inf
   };
-  // part[b]: block b's drift results (and the 1-thread deviation); fpart[p][b]: its force-pass
-  // results of the steps with parity p (2+ threads fuse the grain pass with the next drift, so the next pair
-  // pass may begin while a thread still reads the last one's results: two sets).
-  Part part[max_blocks];
+  // part[p][b]: block b's drift results (and the 1-thread deviation) of the drifts with parity p; fpart[p][b]: its
+  // force-pass results of the steps with parity p (2+ threads fuse the grain pass with the next drift, and a grain
+  // pass may begin before the last barrier's slowest thread has read the last results: two sets each).
+  Part part[2][max_blocks];
   Part fpart[2][max_blocks];
   std::vector<ContactRecord> records[max_blocks];
   std::vector<int> row_contacts;  // contacts per neighbour-list row at the last force pass (work split)
@@ -172,8 +227,10 @@ class Engine::Impl {
   void reorder(const std::vector<std::size_t>& key, std::size_t nkey);
   // Run f(b) for the blocks of one phase that thread t of T takes: first its own share of the blocks
   // [nblk t / T, nblk (t + 1) / T) in order (the same blocks every step: their data stays in t's cache), then
-  // what is left of the other threads' shares (dynamic balancing). Each block is done exactly once.
-  template <class F> void for_blocks(int t, int T, F&& f);
+  // what is left of the other threads' shares (dynamic balancing). Each block is done exactly once. q: the
+  // counter set; rot: a share from its second block, its first last (the grain pass: the first block's
+  // neighbour in the share before, whose pair pass that thread does last, is then long done).
+  template <class F> void for_blocks(int t, int T, F&& f, int q = 0, bool rot = false);
   long error_step = -1;
   std::string error;
   // Energy blow-up guard (check_state): energy_cap = KE + rotational + potential energy [J] of the grains at
@@ -218,8 +275,8 @@ class Engine::Impl {
   template <int D, bool PX, bool FR, bool BUD> void pair_pass(int b, int par);  // grain-grain contacts of b's rows
   template <int D, bool PX, bool FR, bool BUD> void grain_pass(int b, bool kick, int par);  // sums, walls, gravity, kick
   // first half kick, drift, guard data, displacement sums (and with BOX their bounding box)
-  template <int D, bool PX, bool BOX> void drift_pass(int b);
-  template <int D> void deviation_pass();            // 1 thread: largest deviation from the mean displacement
+  template <int D, bool PX, bool BOX> void drift_pass(int b, int dp);
+  template <int D> void deviation_pass(int dp);            // 1 thread: largest deviation from the mean displacement
   template <bool BUD> void finish_forces(int par);   // combine the force passes' partial results (one thread)
   bool overlap_exceeded(int par) const;              // the largest overlap of the last force pass > the limit
   template <int D, bool PX, bool FR, bool BUD> void run(long n);
@@ -506,6 +563,12 @@ void Engine::Impl::mark_touched() {
     chunk_blocks.insert(chunk_blocks.end(), v.begin(), v.end());
     cb_start.push_back(chunk_blocks.size());
   }
+  for (int b = 0; b < nblk; ++b) {  // b and the blocks whose rows add to b's grains
+    dep_mask[b] = std::uint32_t{1} << b;
+    if (blk[b] < blk[b + 1])
+      for (std::size_t c = blk[b] >> chunk_shift; c <= (blk[b + 1] - 1) >> chunk_shift; ++c)
+        for (std::uint32_t u : of_chunk[c]) dep_mask[b] |= std::uint32_t{1} << u;
+  }
 }
 
 void Engine::Impl::reorder(const std::vector<std::size_t>& key, std::size_t nkey) {
@@ -536,20 +599,23 @@ void Engine::Impl::reorder(const std::vector<std::size_t>& key, std::size_t nkey
   old_of.swap(o);
 }
 
-template <class F> void Engine::Impl::for_blocks(int t, int T, F&& f) {
+template <class F> void Engine::Impl::for_blocks(int t, int T, F&& f, int q, bool rot) {
   if (!multi) {
     if (t == 0) f(0);
     return;
   }
   const int B = nblk;
+  NextBlock* next = next_block[q];
   // Thread t resets its own counter at the start of the phase; a thread that takes from it before that sees the
-  // value left by the last phase (past the end of the share: nothing to take), so every block is done once.
-  next_block[t].v.store(B * t / T, std::memory_order_relaxed);
+  // value left by the last phase of set q (past the end of the share: nothing to take), so every block is done
+  // once.
+  next[t].v.store(B * t / T, std::memory_order_relaxed);
   for (int k = 0; k < T; ++k) {  // own share first, then help the others
-    const int u = (t + k) % T, end = B * (u + 1) / T;
+    const int u = (t + k) % T, beg = B * u / T, end = B * (u + 1) / T;
     for (;;) {
-      const int b = next_block[u].v.fetch_add(1, std::memory_order_relaxed);
+      int b = next[u].v.fetch_add(1, std::memory_order_relaxed);
       if (b >= end) break;
+      if (rot && ++b == end) b = beg;
       f(b);
     }
   }
@@ -837,7 +903,7 @@ void Engine::Impl::check_state(long step_index) {
 // First half kick and drift of block b's grains (velocity Verlet, as LAMMPS fix nve/sphere), with the guard
 // data folded in branch-free (largest v^2; bad = a z outside [-d, z_lost] or a v^2 that is not finite) and the
 // sums of the displacements since the last rebuild (with BOX: also their bounding box).
-template <int D, bool PX, bool BOX> void Engine::Impl::drift_pass(int b) {
+template <int D, bool PX, bool BOX> void Engine::Impl::drift_pass(int b, int dp) {
   const double dt = cfg.dt_s, h = 0.5 * cfg.dt_s;
   const double z_lo = -cfg.grains.d_m, z_hi = cfg.z_lost_m;  // lost-grain bounds [m] (as check_state)
   const double v2_inf = std::numeric_limits<double>::infinity();
@@ -887,7 +953,7 @@ template <int D, bool PX, bool BOX> void Engine::Impl::drift_pass(int b) {
       else if (Y[i] < 0) Y[i] += cfg.width_y_m;
     }
   }
-  Part& P = part[b];
+  Part& P = part[dp][b];
   P.sum[0] = sdx, P.sum[1] = sdy, P.sum[2] = sdz;
   P.v2 = v2max, P.bad = bad;
   if constexpr (BOX) {
@@ -898,9 +964,10 @@ template <int D, bool PX, bool BOX> void Engine::Impl::drift_pass(int b) {
 
 // One thread, after every drift_pass: the largest squared deviation of a displacement from the mean
 // displacement (the rebuild test).
-template <int D> void Engine::Impl::deviation_pass() {
+template <int D> void Engine::Impl::deviation_pass(int dp) {
   const std::size_t n = g.size();
   double ax = 0, ay = 0, az = 0;
+  const Part* part = this->part[dp];
   for (int u = 0; u < nblk; ++u) ax += part[u].sum[0], ay += part[u].sum[1], az += part[u].sum[2];
   const double inv_n = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
   const double mx = ax * inv_n, my = ay * inv_n, mz = az * inv_n;
@@ -912,7 +979,7 @@ template <int D> void Engine::Impl::deviation_pass() {
     w = std::max(w, e2);
     if (!(e2 == e2)) w = e2;  // NaN propagates to the test below
   }
-  part[0].dev = w;
+  this->part[dp][0].dev = w;
 }
 
 // The step loop. One parallel region runs many steps. One thread: one block, the drift, the deviation from the
@@ -948,26 +1015,45 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
     const long s0 = s, steps0 = stats.steps;
     const bool drifted0 = drifted;
     long s_end = s0;
+    const long stamp0 = pair_stamp;
     arm_blocks();
+    const bool spin = threads <= omp_get_num_procs();  // more threads than cores: libgomp's barrier (it sleeps)
+    step_barrier.reset(threads);
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num(), T = omp_get_num_threads();
-      long ls = s0, lsteps = steps0;
+      auto sync = [&] {
+        if (spin && T == threads) step_barrier.wait();
+        else {
+#pragma omp barrier
+        }
+      };
+      long ls = s0, lsteps = steps0, stamp = stamp0;
+      int dp = 0;  // parity of the next drift (part)
       bool pending = drifted0;
+      const bool p2p = multi && spin && T == threads;  // point-to-point pair -> grain pass (pair_done)
       for (;;) {
         bool drift_done = false;
         if (pending) {  // forces of step lsteps (a rebuild, if one was due, is done)
           const int par = static_cast<int>(lsteps & 1);
-          for_blocks(t, T, [&](int b) { pair_pass<D, PX, FR, BUD>(b, par); });
-#pragma omp barrier
+          ++stamp;
+          for_blocks(t, T, [&](int b) {
+            pair_pass<D, PX, FR, BUD>(b, par);
+            if (p2p) pair_done[b].v.store(stamp, std::memory_order_release);
+          });
+          if (!p2p) sync();
           // 2+ threads: a block's grain pass and the next step's drift of its grains in one go (they need only
           // these grains' forces), when the loop would go on to that drift
           const bool fuse = multi && !had_error && (lsteps & 255) != 0 && ls < nsteps;
-          for_blocks(t, T, [&](int b) {
-            grain_pass<D, PX, FR, BUD>(b, true, par);
-            if (fuse) drift_pass<D, PX, true>(b);
-          });
-#pragma omp barrier
+          for_blocks(
+              t, T,
+              [&](int b) {
+                if (p2p) wait_pairs(b, stamp);
+                grain_pass<D, PX, FR, BUD>(b, true, par);
+                if (fuse) drift_pass<D, PX, true>(b, dp);
+              },
+              1, p2p);
+          sync();
           const bool err = had_error || overlap_exceeded(par);
           if (t == 0) finish_forces<BUD>(par);
           if (err) {  // (with fuse the grains have made one more drift: the run stops anyway)
@@ -985,24 +1071,26 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
         double w = 0, vv = 0;
         bool b = false;
         if (!multi) {
-          drift_pass<D, PX, false>(0);
-          deviation_pass<D>();
-          if (!(part[0].dev <= w)) w = part[0].dev;  // a NaN propagates
-          b |= part[0].bad, vv = std::max(vv, part[0].v2);
+          drift_pass<D, PX, false>(0, dp);
+          deviation_pass<D>(dp);
+          if (!(part[dp][0].dev <= w)) w = part[dp][0].dev;  // a NaN propagates
+          b |= part[dp][0].bad, vv = std::max(vv, part[dp][0].v2);
         } else {
           if (!drift_done) {
-            for_blocks(t, T, [&](int q) { drift_pass<D, PX, true>(q); });
-  #pragma omp barrier
+            for_blocks(t, T, [&](int q) { drift_pass<D, PX, true>(q, dp); });
+            sync();
           }
           const double inf = std::numeric_limits<double>::infinity();
           double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};  // the box of all displacements
           for (int q = 0; q < nblk; ++q) {
-            for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], part[q].lo[c]), hi[c] = std::max(hi[c], part[q].hi[c]);
-            b |= part[q].bad, vv = std::max(vv, part[q].v2);
+            const Part& P = part[dp][q];
+            for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], P.lo[c]), hi[c] = std::max(hi[c], P.hi[c]);
+            b |= P.bad, vv = std::max(vv, P.v2);
           }
           const double ex = hi[0] - lo[0], ey = hi[1] - lo[1], ez = hi[2] - lo[2];
           w = 0.25 * (ex * ex + ey * ey + ez * ez);  // (diagonal / 2)^2, compared with (skin / 2)^2 below
         }
+        dp ^= 1;
         ++ls, ++lsteps, pending = true;
         if (t == 0) time += dt, ++stats.steps;
         const bool guard = b || 0.5 * mass_min * vv > energy_factor * energy_avail_last;
@@ -1015,7 +1103,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
           break;
         }
       }
-      if (t == 0) s_end = ls;
+      if (t == 0) s_end = ls, pair_stamp = stamp;
     }
     s = s_end;
     drifted = leave == Leave::guard || leave == Leave::rebuild;

@@ -93,5 +93,28 @@ TEST(DemThreads, GrainRemovalInsertionAndPlatesKeepThreadCountIndependence) {
   EXPECT_EQ(a->budget().dissipated_j, b->budget().dissipated_j);
 }
 
+// With no more threads than cores the step loop has no barrier between the pair pass and the grain pass: a block's
+// grain pass (and the next drift of its grains) waits only for the pair passes of the blocks next to it, so one
+// thread may drift its blocks while another still computes contacts. A longer run with ten blocks, many rebuilds
+// and the state check every 256 steps: 2 threads twice and 4 threads (on two cores: libgomp's barriers instead)
+// must agree to the bit; a wait too few would show as a difference (or a hang: the threads' decisions diverge).
+TEST(DemThreads, PairAndGrainPassesOverlapWithoutChangingTheRun) {
+  auto run = [](int threads) {
+    Scene s = small_chute(threads);
+    s.init.columns = 60, s.init.rows = 20, s.chute_length_m = 3.0;
+    EngineConfig c = EngineConfig::from_scene(s);
+    c.max_overlap_over_d = 0.5;
+    auto e = std::make_unique<Engine>(c, make_lattice_grains(s));
+    e->step(700);
+    e->step(1100);  // a second call: a new parallel region mid-run
+    return e;
+  };
+  const auto a = run(2);
+  ASSERT_GT(a->stats().rebuilds, 5);
+  ASSERT_GT(a->stats().contacts, 500u);
+  expect_same_state(*a, *run(2), 2);
+  expect_same_state(*a, *run(4), 4);
+}
+
 }  // namespace
 }  // namespace granjump::dem
