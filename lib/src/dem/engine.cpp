@@ -985,10 +985,11 @@ template <int D> void Engine::Impl::deviation_pass(int dp) {
 // The step loop. One parallel region runs many steps. One thread: one block, the drift, the deviation from the
 // mean displacement (the rebuild test), the pair pass and the grain pass in turn. 2+ threads: each phase is
 // cut into the work blocks (blk), handed out by for_blocks (a thread first takes its own share, then helps
-// the others: dynamic balancing; the result does not depend on who did which block), with two barriers per
-// step (after the pair pass: every force buffer complete; after the grain pass, which also does the next
-// step's drift of the same block: the overlap, rebuild and guard decisions from the blocks' partial results;
-// a step that leaves the region after its forces drifts in a phase of its own). The rebuild test of 2+
+// the others: dynamic balancing; the result does not depend on who did which block), with one barrier per step
+// after the grain pass, which also does the next step's drift of the same block (the overlap, rebuild and guard
+// decisions from the blocks' partial results; a step that leaves the region after its forces drifts in a phase
+// of its own). Between the pair and the grain pass a block waits only for the pair passes of dep_mask (with more
+// threads than cores: a barrier instead). The rebuild test of 2+
 // threads is the bounding box of the displacements since the rebuild: a diagonal <= skin means no pair has
 // moved closer by more than the skin (the 1-thread test, every displacement within skin/2 of the mean, means
 // the same; the box needs no second pass over the grains). Every thread takes the same decisions from the same
