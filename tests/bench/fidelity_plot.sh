@@ -31,14 +31,14 @@ set title 'Fidelity levels: error of L against paper fidelity vs cost (fidelity.
 set xlabel 'cost relative to paper fidelity (2-D: CPU time; 3-D: particle-steps)'
 set ylabel 'L / L_paper - 1 [%]'
 set logscale x
-set xrange [0.02:1.5]
+set xrange [0.02:3]
 set yrange [-20:20]
 set grid
 set key top left
 set object 1 rect from 0.02,-10 to 0.1,10 fc rgb '#d0f0d0' fs solid 0.5 noborder behind
 set label 1 'target: cost <= 1/10, |error| <= 10 %' at 0.021,17
 plot '$tmp/points.dat' using 1:2:3 with yerrorbars pt 7 ps 1.5 lc rgb '#1f77b4' title 'level (error bar: se of the seed means)', \\
-     '' using 1:2:4 with labels offset 0,1.5 font ',9' notitle, 0 lc rgb 'gray' notitle
+     '' using 1:2:4 with labels left offset 1,0 font ',8' notitle, 0 lc rgb 'gray' notitle
 GP
 gnuplot "$tmp/plot.gp"
 echo "wrote $out"
