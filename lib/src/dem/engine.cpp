@@ -1024,6 +1024,7 @@ template <int D, bool PX, bool FR, bool BUD> void Engine::Impl::run(long nsteps)
     {
       const int t = omp_get_thread_num(), T = omp_get_num_threads();
       auto sync = [&] {
+        if (T == 1) return;  // one thread: nothing to wait for
         if (spin && T == threads) step_barrier.wait();
         else {
 #pragma omp barrier
