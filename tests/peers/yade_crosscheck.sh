@@ -8,7 +8,8 @@
 # ctest: it takes ~5 min of CPU per case and seed.
 #
 #   tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control]
-#                                  [--seeds SPEC] [--resume] [--granjump-only] [--table-only] CASE...
+#                                  [--seeds SPEC] [--resume] [--granjump-only] [--table-only] [--export DIR]
+#                                  CASE...
 #
 # CASE: a case name of data/validation/index.toml (its scene is data/validation/scenes/CASE.toml).
 # --seeds SPEC: the initial-lattice seeds (init.seed of the scene, as tests/bench/fidelity_table.sh sets
@@ -23,6 +24,10 @@
 # whose two measure.json exist already (with --granjump-only: whose granjump measure.json exists).
 # --granjump-only: run granjump only (seeds without a YADE run count in granjump's seed mean, not in the
 # paired comparison). --table-only: run nothing, print the tables of what --out holds.
+# --export DIR: after the tables, write the committable copy of the run to DIR (as data/validation/results/
+# yade/ holds it): table.md, per_seed.csv, summary.json and per CASE/seedK/ granjump/{measure.json,
+# simulate.json,time.txt} and yade/{measure.json,run.json,time.txt}, every absolute path in a JSON string
+# value cut to its file name (no snapshots, flux series or initial grains: the commands regenerate them).
 # --granjump BIN defaults to $GRANJUMP, else build/app/granjump of the source tree. --fidelity defaults to
 # paper (the scene files are written at paper fidelity; YADE runs the scene file's values, so only paper
 # compares like with like).
@@ -43,6 +48,7 @@ table_only=0
 resume=0
 gj_only=0
 seedspec=1
+export_dir=
 cases=()
 while (($#)); do
   case $1 in
@@ -54,13 +60,14 @@ while (($#)); do
     --resume) resume=1; shift ;;
     --granjump-only) gj_only=1; shift ;;
     --table-only) table_only=1; shift ;;
-    -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
-    -*) echo "yade_crosscheck.sh: unknown option '$1' (valid: --out, --granjump, --fidelity, --outlet, --seeds, --resume, --granjump-only, --table-only)" >&2; exit 2 ;;
+    --export) export_dir=${2:?--export needs a directory}; shift 2 ;;
+    -h|--help) sed -n '2,37p' "$0"; exit 0 ;;
+    -*) echo "yade_crosscheck.sh: unknown option '$1' (valid: --out, --granjump, --fidelity, --outlet, --seeds, --resume, --granjump-only, --table-only, --export)" >&2; exit 2 ;;
     *) cases+=("$1"); shift ;;
   esac
 done
 if ((${#cases[@]} == 0)); then
-  echo "usage: tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control] [--seeds SPEC] [--resume] [--granjump-only] [--table-only] CASE..." >&2
+  echo "usage: tests/peers/yade_crosscheck.sh [--out DIR] [--granjump BIN] [--fidelity LEVEL] [--outlet replay|control] [--seeds SPEC] [--resume] [--granjump-only] [--table-only] [--export DIR] CASE..." >&2
   exit 2
 fi
 seeds=()
@@ -239,7 +246,7 @@ with open(os.path.join(out, "summary.json"), "w") as f:
     json.dump(no_nan(summary), f, indent=1, allow_nan=False)
     f.write("\n")
 with open(os.path.join(out, "per_seed.csv"), "w", newline="") as f:
-    w = csv.writer(f)
+    w = csv.writer(f, lineterminator="\n")
     w.writerow(["case", "seed", "engine", "h_m", "u_m_s", "phi", "u_s_m_s", "F", "Fs", "L_m", "x_start_m",
                 "x_end_m", "jump_x_min_m", "jump_x_max_m", "wall_s", "cpu_s"])
     for c in cases:
@@ -248,4 +255,33 @@ with open(os.path.join(out, "per_seed.csv"), "w", newline="") as f:
                 r = row[e]
                 w.writerow([c, k, e] + ["%.6g" % x for x in r["v"]] + ["%.4f" % x for x in r["drift"]] +
                            ["%.1f" % r["wall"], "%.1f" % r["cpu"]])
+PY
+
+[[ -n $export_dir ]] || exit 0
+/usr/bin/python3 - "$out" "$export_dir" "${cases[@]}" <<'PY'
+# The committable copy: the tables and per-seed outputs, absolute paths cut to file names.
+import glob, json, os, re, shutil, sys
+out, dest, cases = sys.argv[1], sys.argv[2], sys.argv[3:]
+FILES = {"granjump": ("measure.json", "simulate.json", "time.txt"), "yade": ("measure.json", "run.json", "time.txt")}
+PATH = re.compile(r'"(/[^"]*)"')   # a JSON string value that is an absolute path
+def copy(src, dst):   # JSON text kept byte for byte but its absolute paths (the numbers as the engine wrote them)
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    with open(src) as f: text = f.read()
+    if src.endswith(".json"):
+        text = PATH.sub(lambda m: '"%s"' % os.path.basename(m.group(1).rstrip("/")), text)
+        json.loads(text)
+    with open(dst + ".part", "w") as f: f.write(text)
+    os.replace(dst + ".part", dst)
+n = 0
+for name in ("table.md", "per_seed.csv", "summary.json"):
+    copy(os.path.join(out, name), os.path.join(dest, name))
+for c in cases:
+    for sd in glob.glob(os.path.join(out, c, "seed*")):
+        if not re.fullmatch(r"seed\d+", os.path.basename(sd)): continue
+        for eng, names in FILES.items():
+            for name in names:
+                src = os.path.join(sd, eng, name)
+                if os.path.isfile(src):
+                    copy(src, os.path.join(dest, c, os.path.basename(sd), eng, name)); n += 1
+print("yade_crosscheck.sh: exported the tables and %d per-seed files to %s" % (n, dest), file=sys.stderr)
 PY
