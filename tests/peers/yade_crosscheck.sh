@@ -61,7 +61,7 @@ while (($#)); do
     --granjump-only) gj_only=1; shift ;;
     --table-only) table_only=1; shift ;;
     --export) export_dir=${2:?--export needs a directory}; shift 2 ;;
-    -h|--help) sed -n '2,37p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,38p' "$0"; exit 0 ;;
     -*) echo "yade_crosscheck.sh: unknown option '$1' (valid: --out, --granjump, --fidelity, --outlet, --seeds, --resume, --granjump-only, --table-only, --export)" >&2; exit 2 ;;
     *) cases+=("$1"); shift ;;
   esac
