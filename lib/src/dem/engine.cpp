@@ -187,6 +187,13 @@ class Engine::Impl {
   std::vector<std::vector<double>> phx, phy, phz;
   // cell list
   std::vector<int> cell_head, cell_next;
+  // rebuild scratch, kept between rebuilds so their memory is reused (no page faults per rebuild): cells of the
+  // grains, the previous list with its history (swapped with the live one), the per-thread candidate rows
+  std::vector<int> cell_x, cell_y, cell_z;
+  std::vector<std::size_t> old_start;
+  std::vector<int> old_nbr;
+  std::vector<double> old_hx, old_hy, old_hz;
+  std::vector<std::vector<int>> rows_tmp;
   bool need_rebuild = true, need_forces = true;
   std::vector<long> old_of;  // new index -> old index (after removal/insertion), empty: identity
   double time = 0;
@@ -405,7 +412,8 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild(bool reorder_grain
   }
   cell_head.assign(ncell, -1);
   cell_next.assign(n, -1);
-  std::vector<int> cx(n), cy(n, 0), cz(n);
+  auto& cx = cell_x; auto& cy = cell_y; auto& cz = cell_z;
+  cx.resize(n), cy.resize(n), cz.resize(n);
   for (std::size_t k = n; k-- > 0;) {  // reversed so each cell lists grains in increasing index
     int ix, iy, iz;
     cell_of(k, ix, iy, iz);
@@ -414,10 +422,10 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild(bool reorder_grain
     cell_next[k] = cell_head[c];
     cell_head[c] = static_cast<int>(k);
   }
-  // old list, for carrying the tangential history over
-  std::vector<std::size_t> o_start;
-  std::vector<int> o_nbr;
-  std::vector<double> o_hx, o_hy, o_hz;
+  // old list, for carrying the tangential history over (the live vectors get the older buffers, overwritten below)
+  auto& o_start = old_start; auto& o_nbr = old_nbr;
+  auto& o_hx = old_hx; auto& o_hy = old_hy; auto& o_hz = old_hz;
+  o_start.clear();
   if constexpr (FR) {
     o_start.swap(row_start), o_nbr.swap(nbr), o_hx.swap(hx), o_hy.swap(hy), o_hz.swap(hz);
   }
@@ -435,7 +443,7 @@ template <int D, bool PX, bool FR> void Engine::Impl::rebuild(bool reorder_grain
       }
   };
   const double skin = cfg.skin_m;
-  std::vector<std::vector<int>> rows_tmp(threads);
+  rows_tmp.resize(static_cast<std::size_t>(threads));
   row_start.assign(n + 1, 0);
   // Contiguous blocks of rows i, one per thread: candidate neighbours j > i within r_i + r_j + skin (pass 1),
   // then (after the offsets) each thread copies its rows into the list and carries their history over.
