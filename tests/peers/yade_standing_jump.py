@@ -436,7 +436,7 @@ def control_outlet(a, t, found):  # granjump's outlet controller (standing_jump.
         c["last_t"] = t
     op = st["opening"]
     nxt = min(oc_max, max(0.0, op + c["rate"] * t_sample))
-    if nxt < op:  # never lower the gate onto grains passing under it
+    if nxt < op and oc_lowering == "clear":  # outlet.lowering = clear: never onto grains passing under it
         under = (np.abs(a[:, 1] - L_chute) < a[:, 0]) & (a[:, 2] < op)
         topz = float((a[under, 2] + a[under, 0]).max()) if under.any() else 0.0
         nxt = max(nxt, min(op, topz))
@@ -476,6 +476,9 @@ oc = sc.get("outlet", {})
 oc_initial, oc_max = float(oc.get("initial_opening_m", 0.0)), float(oc.get("max_opening_m", 1e9))  # m
 oc_gain_x, oc_gain_v = float(oc.get("gain_position_per_s", 0.0)), float(oc.get("gain_velocity", 0.0))
 oc_interval = float(oc.get("controller_interval_s", 0.0))  # s
+oc_lowering = str(oc.get("lowering", "clear"))  # granjump's outlet.lowering: clear (default) or push
+if oc_lowering not in ("clear", "push"):
+    sys.exit("outlet.lowering = %r: expected 'clear' or 'push'" % oc_lowering)
 drift_window = float(key("steady", "drift_window_s", 3.0))  # s (granjump default 3)
 st["ctl"] = {"phase": "bore", "x_target": x_gate + float(oc.get("open_at_fraction", 0.5)) * (L_chute - x_gate),
              "rate": 0.0, "last_t": -1.0}

@@ -135,6 +135,11 @@ std::vector<Key> scene_keys(Scene& s) {
   k.push_back(number("outlet", "gain_position_per_s", &o.gain_position_per_s, 0.0, inf, false, "1/s"));
   k.push_back(number("outlet", "gain_velocity", &o.gain_velocity, 0.0, inf, false));
   k.push_back(number("outlet", "controller_interval_s", &o.controller_interval_s, 0.0, inf, true, "s"));
+  k.push_back(string("outlet", "lowering", [&o](const std::string& v, const std::string& where) {
+    if (v == "clear") o.lowering = OutletControl::Lowering::clear;
+    else if (v == "push") o.lowering = OutletControl::Lowering::push;
+    else throw InputError(fmt::format("{}: key 'outlet.lowering' = '{}': expected 'clear' or 'push'", where, v));
+  }));
   auto& st = s.steady;
   k.push_back(integer("steady", "flux_every_steps", &st.flux_every_steps, 1, 1000000));
   k.push_back(integer("steady", "flux_window", &st.flux_window, 1, 1000000));

@@ -351,8 +351,8 @@ StandingJumpResult run_standing_jump(const Scene& scene, const RunOptions& opt) 
       }
       {
         double next = std::clamp(opening + rate * t_sample, 0.0, oc.max_opening_m);
-        if (next < opening) {
-          // never lower the gate onto grains passing under it (it would crush them): stop at their top
+        if (next < opening && oc.lowering == OutletControl::Lowering::clear) {
+          // lowering = clear: never onto grains passing under it, stop at their top
           const GrainState& gg = eng.grains();
           double top = 0;
           for (std::size_t i = 0; i < gg.size(); ++i)

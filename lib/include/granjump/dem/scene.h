@@ -14,7 +14,7 @@
 //               max_overlap_over_d
 //   [reservoir] width_m, gate_opening_m (H), fill_height_m           (standing_jump)
 //   [outlet]    open_at_fraction, initial_opening_m, max_opening_m, gain_position_per_s,
-//               gain_velocity, controller_interval_s                   (standing_jump)
+//               gain_velocity, controller_interval_s, lowering           (standing_jump)
 //   [steady]    flux_every_steps, flux_window, flux_tolerance, drift_max_over_d, drift_window_s,
 //               long_window_s, long_tolerance, max_time_s, bore_timeout_s (standing_jump)
 //   [output]    snapshot_dir, snapshots, snapshot_interval_s, flux_csv
@@ -82,6 +82,9 @@ struct OutletControl {
   double gain_position_per_s = 0.5;  // d(opening)/dt = g_x (x_target - x_jump) - g_v v_jump ...
   double gain_velocity = 0.5;        // ... both scaled by the opening (see manuals/dem.md)
   double controller_interval_s = 0.09;
+  // lowering the gate: clear = stop at the top of the grains passing under it; push = at the controller's
+  // rate onto them (its edge contact pushes them down; a 10 d wide 3-D outlet always has a grain under it)
+  enum class Lowering { clear, push } lowering = Lowering::clear;
 };
 
 struct SteadyCriteria {
