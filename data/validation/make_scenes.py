@@ -39,6 +39,9 @@ for c in index["case"]:
     drift_note = ("   # the index's drift_max_over_d: this jump's position fluctuates more (see its 'why')"
                   if "drift_max_over_d" in c else "")
     width_line = f"width_m = {g(10 * d)}           # periodic width along y: 10 d\n" if three else ""
+    # 3-D: the gate may be lowered onto the grains under it (with "clear", the default, the 10 d wide outlet
+    # nearly always has one there and 3 of 4 paper-fidelity seeds of 3d-z24-mb024-H10 washed out; manuals/dem.md)
+    lowering_line = '\nlowering = "push"         # lower the gate onto the grains under it (manuals/dem.md)' if three else ""
     text = f"""# Validation case {c['name']} (data/validation/index.toml), written by data/validation/make_scenes.py.
 # Why: {c['why']}
 # {c['dim']}, zeta {c['slope_deg']} deg, mu_b {c['mu_b']}, mu {c['mu']}, H/d {c['H_over_d']}, d {d} m;
@@ -91,7 +94,7 @@ initial_opening_m = {g(0.375 * H)}
 max_opening_m = {g(2.0 * H)}
 gain_position_per_s = 2.0
 gain_velocity = 4.0
-controller_interval_s = 0.09
+controller_interval_s = 0.09{lowering_line}
 
 [steady]
 flux_every_steps = 30
