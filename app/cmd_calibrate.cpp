@@ -14,7 +14,7 @@ namespace granjump::cli {
 namespace {
 
 struct CalibrateOptions {
-  std::string data, dim, out, name = "dem", case_set, objective = "log";
+  std::string data, dim, out, name = "dem", case_set, objective = "log", note;
   int bootstrap = 2000;
   std::uint64_t seed = 20230757;
   double confidence = 0.95;
@@ -38,6 +38,8 @@ void register_calibrate(CLI::App& app) {
   sub->add_option("--bootstrap", opt->bootstrap, "bootstrap resamples over cases (default 2000; 0 = Jacobian only)");
   sub->add_option("--seed", opt->seed, "bootstrap seed (default 20230757)");
   sub->add_option("--confidence", opt->confidence, "level of the intervals (default 0.95)");
+  sub->add_option("--note", opt->note, "appended to the set's provenance summary, which every output using it prints "
+                                       "(e.g. the fidelity's known bias)");
   sub->callback([opt]() {
     CalibrationOptions o;
     o.dim = opt->dim == "2d" ? Dimension::two_d : Dimension::three_d;
@@ -53,12 +55,14 @@ void register_calibrate(CLI::App& app) {
     p.name = opt->name;
     p.data_file = opt->data;
     p.case_set = opt->case_set;
+    p.note = opt->note;
     p.commit = current_git_commit();
     p.date = utc_timestamp();
     p.command = fmt::format("granjump calibrate --data {} --dim {} --objective {} --bootstrap {} --seed {} "
-                            "--confidence {} --name {}{}{}",
+                            "--confidence {} --name {}{}{}{}",
                             opt->data, opt->dim, opt->objective, opt->bootstrap, opt->seed, opt->confidence, opt->name,
-                            opt->case_set.empty() ? "" : " --case-set " + opt->case_set, " --out " + opt->out);
+                            opt->case_set.empty() ? "" : " --case-set " + opt->case_set,
+                            opt->note.empty() ? "" : " --note '" + opt->note + "'", " --out " + opt->out);
     write_file_atomically(opt->out, coefficient_file_text(c, p));
     fmt::print("wrote coefficient set '{}' ({}) to {}\n", opt->name, opt->dim, opt->out);
   });

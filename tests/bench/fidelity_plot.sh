@@ -20,15 +20,15 @@ with open(sys.argv[2] + "/points.dat", "w") as f:
         # standard error of the difference of the two seed means (0 when one seed each)
         se = 0.0
         if r["L_sd_m"] and p["L_sd_m"]:
-            n = int(r["seeds"])
-            se = math.hypot(float(r["L_sd_m"]), float(p["L_sd_m"])) / math.sqrt(n) / float(p["L_mean_m"])
+            se = math.sqrt(float(r["L_sd_m"]) ** 2 / int(r["seeds"]) + float(p["L_sd_m"]) ** 2 / int(p["seeds"]))
+            se /= float(p["L_mean_m"])
         f.write(f'{float(r["cost_ratio"])} {100 * err} {100 * se} "{r["case"]} {r["level"]}"\n')
 PY
 cat > "$tmp/plot.gp" <<GP
 set terminal pngcairo size 900,600 noenhanced
 set output '$out'
 set title 'Fidelity levels: error of L against paper fidelity vs cost (fidelity.csv)'
-set xlabel 'cost relative to paper fidelity (2-D: CPU time; 3-D: particle-steps)'
+set xlabel 'cost relative to paper fidelity (CPU time; 3-D clear rows: particle-steps)'
 set ylabel 'L / L_paper - 1 [%]'
 set logscale x
 set xrange [0.02:3]

@@ -537,8 +537,8 @@ std::string coefficient_file_text(const Calibration& c, const CalibrationProvena
   s += fmt::format("\n[provenance]\nsummary = {}\n",
                    toml_string(fmt::format("calibrated on granjump's own DEM simulations, not the paper's (unpublished) fit: granjump "
                                            "calibrate on {} {} case(s) of {} (fidelity {}); beta from (4.2), gamma from (4.3), "
-                                           "alpha = gamma/beta",
-                                           c.rows_used, dim, p.data_file, fid)));
+                                           "alpha = gamma/beta{}",
+                                           c.rows_used, dim, p.data_file, fid, p.note.empty() ? "" : "; " + p.note)));
   s += fmt::format("data_file = {}\ncase_set = {}\ncases = [{}]\nfidelity = [{}]\ncommit = {}\ncommand = {}\ndate = {}\n",
                    toml_string(p.data_file), toml_string(p.case_set.empty() ? "unknown" : p.case_set),
                    fmt::join(cases, ", "), fmt::join(fids, ", "),

@@ -260,6 +260,13 @@ TEST(Calibration, CoefficientFileLoadsBack) {
   EXPECT_NEAR(s.gamma_log_sd, c.gamma_log_sd, 1e-5);
   EXPECT_NE(s.provenance.find("20 2d case(s)"), std::string::npos) << s.provenance;
   EXPECT_THROW(load_coefficients(file.string(), Dimension::three_d), InputError);
+  // A note (e.g. the fidelity's known bias) ends the summary that every output using the set prints.
+  p.note = "quick-fidelity L 13 % short of paper's";
+  {
+    std::ofstream(file) << coefficient_file_text(c, p);
+  }
+  const std::string with_note = load_coefficients(file.string(), Dimension::two_d).provenance;
+  EXPECT_EQ(with_note, s.provenance + "; quick-fidelity L 13 % short of paper's");  // and without a note, nothing
   // The fit tables parse and carry the report's numbers.
   const auto tt = toml::parse_file(file.string());
   EXPECT_NEAR(*tt["fit"]["eq4_3_free"]["exponent_of_phi"]["value"].value<double>(),

@@ -102,6 +102,7 @@ struct CalibrationProvenance {
   std::string commit;         // git commit of the tool (current_git_commit())
   std::string command;        // the command line
   std::string date;           // UTC, ISO 8601 (utc_timestamp())
+  std::string note;           // appended to provenance.summary (what every output using the set prints)
 };
 
 // The coefficient file (format of data/coefficients/*.toml; status = "calibrated"), loadable by
