@@ -62,7 +62,7 @@ void register_calibrate(CLI::App& app) {
                             "--confidence {} --name {}{}{}{}",
                             opt->data, opt->dim, opt->objective, opt->bootstrap, opt->seed, opt->confidence, opt->name,
                             opt->case_set.empty() ? "" : " --case-set " + opt->case_set,
-                            opt->note.empty() ? "" : " --note '" + opt->note + "'", " --out " + opt->out);
+                            opt->note.empty() ? "" : " --note " + shell_quote(opt->note), " --out " + opt->out);
     write_file_atomically(opt->out, coefficient_file_text(c, p));
     fmt::print("wrote coefficient set '{}' ({}) to {}\n", opt->name, opt->dim, opt->out);
   });

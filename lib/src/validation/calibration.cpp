@@ -339,12 +339,6 @@ std::string fit_toml(const LawFit& f, const std::string& table) {
   return s;
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string run_git_rev_parse(const std::string& dir) {
   const std::string cmd = fmt::format("git -C {} rev-parse HEAD 2>/dev/null", shell_quote(dir));
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
@@ -552,6 +546,12 @@ std::string coefficient_file_text(const Calibration& c, const CalibrationProvena
   s += fit_toml(c.eq41, "eq4_1") + fit_toml(c.eq42, "eq4_2") + fit_toml(c.eq43, "eq4_3") +
        fit_toml(c.eq42_free, "eq4_2_free") + fit_toml(c.eq43_free, "eq4_3_free");
   return s;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
 }
 
 std::string current_git_commit() {

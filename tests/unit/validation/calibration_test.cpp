@@ -267,6 +267,8 @@ TEST(Calibration, CoefficientFileLoadsBack) {
   }
   const std::string with_note = load_coefficients(file.string(), Dimension::two_d).provenance;
   EXPECT_EQ(with_note, s.provenance + "; quick-fidelity L 13 % short of paper's");  // and without a note, nothing
+  // The command line that wrote it quotes such a note as one shell word.
+  EXPECT_EQ(shell_quote("paper's (a b)"), "'paper'\\''s (a b)'");
   // The fit tables parse and carry the report's numbers.
   const auto tt = toml::parse_file(file.string());
   EXPECT_NEAR(*tt["fit"]["eq4_3_free"]["exponent_of_phi"]["value"].value<double>(),

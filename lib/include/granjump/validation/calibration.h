@@ -109,6 +109,9 @@ struct CalibrationProvenance {
 // load_coefficients, with the fit statistics in [fit.*] tables.
 std::string coefficient_file_text(const Calibration& c, const CalibrationProvenance& p);
 
+// s as one POSIX shell word (single quotes; a ' inside becomes '\'').
+std::string shell_quote(const std::string& s);
+
 // `git rev-parse HEAD` of the current directory's repository, or "unknown".
 std::string current_git_commit();
 // Now, UTC, "YYYY-MM-DDTHH:MM:SSZ".
