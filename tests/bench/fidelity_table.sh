@@ -86,9 +86,10 @@ def interval(a, b):  # 95 % Welch interval of mean_a / mean_b - 1 (b's mean take
     return f"{100 * (a[0] - h - b[0]) / b[0]:+.1f} to {100 * (a[0] + h - b[0]) / b[0]:+.1f} %"
 ref = summary("paper")
 for lv in levels:
-    m, sd, n, total, L1, wall, cpu = summary(lv)
+    s = summary(lv)
+    m, sd, n, total, L1, wall, cpu = s
     note = "" if n == total else f" ({total - n} of {total} runs without a jump)"
-    ci = "" if lv == "paper" else interval(summary(lv), ref)
+    ci = "" if lv == "paper" else interval(s, ref)
     print(f"| {case} | {lv}{note} | {m:.3f} | {sd:.3f} | {100 * (m / ref[0] - 1):+.1f} % | {ci} | {L1:.3f} | {wall:.1f} | {cpu:.1f} | {cpu / ref[6]:.3f} |")
 PY
 done

@@ -38,11 +38,13 @@ std::vector<std::size_t> speed_changes(const StandingJumpResult& r) {
 }
 
 TEST(DemOutlet, PushLowersTheGateAtTheControllersRateAndClearStopsAtTheGrains) {
-  const StandingJumpResult push = run_standing_jump(tiny(OutletControl::Lowering::push), RunOptions{});
-  const StandingJumpResult clear = run_standing_jump(tiny(OutletControl::Lowering::clear), RunOptions{});
+  const Scene s = tiny(OutletControl::Lowering::push);
+  Scene s_clear = s;
+  s_clear.outlet.lowering = OutletControl::Lowering::clear;
+  const StandingJumpResult push = run_standing_jump(s, RunOptions{});
+  const StandingJumpResult clear = run_standing_jump(s_clear, RunOptions{});
   ASSERT_TRUE(push.steady()) << push.verdict_detail;  // the overlap guard would have stopped a crushing gate
   ASSERT_TRUE(clear.steady()) << clear.verdict_detail;
-  const Scene s = tiny(OutletControl::Lowering::push);
   const long per_update = std::lround(s.outlet.controller_interval_s / (s.steady.flux_every_steps * s.run.dt_s));
   ASSERT_EQ(per_update, 10);
   // push: the speed changes only at controller updates, all on one phase of the 10-sample grid
