@@ -1,6 +1,9 @@
 // `granjump calibrate`: fit alpha (4.1), beta (4.2), gamma (4.3) to a results table and write a
 // coefficient file. Parses, calls the library (granjump/validation/calibration.h), prints.
 #include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <optional>
 
 #include <limits>
 #include <cmath>
@@ -12,6 +15,7 @@
 #include "granjump/platform/atomic_file.h"
 #include "granjump/core/errors.h"
 #include "granjump/validation/calibration.h"
+#include "granjump/validation/closure_calibration.h"
 
 namespace granjump::cli {
 
@@ -24,6 +28,8 @@ struct CalibrateOptions {
   int bootstrap = 2000;
   std::uint64_t seed = 20230757;
   double confidence = 0.95;
+  bool closure = false;
+  std::string closure_data, closure_dim;
 };
 
 }  // namespace
@@ -62,6 +68,17 @@ void register_calibrate(CLI::App& app) {
   sub->add_option("--fidelity-bias-source", opt->bias_source,
                   "where --fidelity-bias was measured (runs, files, commands); required with it")
       ->needs(bias);
+  auto* closure = sub->add_flag("--closure", opt->closure,
+                                "also calibrate the balance's closure on the measured momentum budgets (budget_* "
+                                "columns) and write it as [closure]; the text report compares the closures by their "
+                                "leave-one-out h2 error");
+  sub->add_option("--closure-data", opt->closure_data, "with --closure: the results table of the budgets (default --data)")
+      ->needs(closure);
+  sub->add_option("--closure-dim", opt->closure_dim,
+                  "with --closure: the dimension of the budget rows (default --dim); another dimension's closure is "
+                  "scored on this set's rows of --data")
+      ->needs(closure)
+      ->transform(one_of({"2d", "3d"}));
   sub->callback([opt]() {
     if (!opt->bias.empty()) {
       const double r = opt->bias[0], lo = opt->bias[1], hi = opt->bias[2];
@@ -81,8 +98,25 @@ void register_calibrate(CLI::App& app) {
     require_readable_file(opt->data, "--data");
     OutputClaims claims;  // checked (and locked) before the fit: a refusal prints no report
     claims.file(opt->out, "--out");
-    const Calibration c = calibrate(read_results_csv(opt->data), o);
+    const auto rows = read_results_csv(opt->data);
+    const Calibration c = calibrate(rows, o);
     fmt::print("{}", c.report());
+    std::optional<ClosureCalibration> cc;
+    const std::string closure_data = opt->closure_data.empty() ? opt->data : opt->closure_data;
+    const std::string closure_dim = opt->closure_dim.empty() ? opt->dim : opt->closure_dim;
+    if (opt->closure) {
+      if (!opt->closure_data.empty()) require_readable_file(closure_data, "--closure-data");
+      ClosureCalibrationOptions co;
+      co.dim = closure_dim == "2d" ? Dimension::two_d : Dimension::three_d;
+      co.bootstrap_resamples = opt->bootstrap, co.seed = opt->seed, co.confidence = opt->confidence;
+      cc = calibrate_closure(opt->closure_data.empty() ? rows : read_results_csv(closure_data), co);
+      if (co.dim != o.dim) score_on_other_dimension(*cc, rows, o.dim, opt->data);
+      fmt::print("\n{}", cc->report());
+      if (co.dim != o.dim)
+        fmt::print("\non the {} rows of {}: h2 error median {:.1f} %, p90 {:.1f} %, max {:.1f} %, {} of {} refused\n",
+                   opt->dim, opt->data, 100 * cc->record.h2_median_abs, 100 * cc->record.h2_p90_abs,
+                   100 * cc->record.h2_max_abs, cc->record.h2_refused, cc->record.h2_cases);
+    }
     if (opt->out.empty()) return;
     CalibrationProvenance p;
     p.name = opt->name;
@@ -96,7 +130,7 @@ void register_calibrate(CLI::App& app) {
     p.date = utc_timestamp();
     p.command = fmt::format(
         "granjump calibrate --data {} --dim {} --objective {} --bootstrap {} --seed {} "
-        "--confidence {} --name {}{}{}{}{}",
+        "--confidence {} --name {}{}{}{}{}{}",
         opt->data, opt->dim, opt->objective, opt->bootstrap, opt->seed, opt->confidence, opt->name,
         opt->case_set.empty() ? "" : " --case-set " + opt->case_set,
         opt->note.empty() ? "" : " --note " + shell_quote(opt->note),
@@ -105,8 +139,19 @@ void register_calibrate(CLI::App& app) {
                                         "--fidelity-bias-source {}",
                                         opt->bias[0], opt->bias[1], opt->bias[2], shell_quote(opt->bias_reference),
                                         shell_quote(opt->bias_source)),
+        opt->closure ? fmt::format(" --closure{}{}", opt->closure_data.empty() ? "" : " --closure-data " + opt->closure_data,
+                                   opt->closure_dim.empty() ? "" : " --closure-dim " + opt->closure_dim)
+                     : std::string(),
         " --out " + opt->out);
-    write_file_atomically(opt->out, coefficient_file_text(c, p));
+    std::string text = coefficient_file_text(c, p);
+    if (cc)
+      text += closure_toml(
+          *cc, fmt::format("budget-{}-{}", opt->name, closure_dim),
+          fmt::format("calibrated on the momentum budgets granjump's own DEM measured in {} {} case(s) of {} (fidelity "
+                      "{}), family {} ({}), F {:.4g}-{:.4g}; h2 error: {}",
+                      cc->case_names.size(), closure_dim, closure_data, fmt::format("{}", fmt::join(cc->fidelities, ", ")),
+                      to_string(cc->chosen), describe(cc->chosen), cc->closure.froude_lo, cc->closure.froude_hi, cc->record.h2_error_method));
+    write_file_atomically(opt->out, text);
     fmt::print("wrote coefficient set '{}' ({}) to {}\n", opt->name, opt->dim, opt->out);
   });
 }

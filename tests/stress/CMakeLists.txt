@@ -41,7 +41,7 @@ granjump_error_test(missing_friction 2 "missing input 'mu_b'" size --h 1 --u 5 -
 granjump_error_test(case_missing 2 "--case: no such file '.*does-not-exist.toml'" size --case ${GJ_BAD}/does-not-exist.toml)
 granjump_error_test(case_out_of_range 2 "phi \\(.*phi-out-of-range.toml\\) = 1.5 -: out of range, expected 0 < phi < 1"
   size --case ${GJ_BAD}/phi-out-of-range.toml)
-granjump_error_test(case_unknown_key 2 "unknown-key.toml: unknown key 'speed'. known keys: dim, coefficients, h, u"
+granjump_error_test(case_unknown_key 2 "unknown-key.toml: unknown key 'speed'. known keys: dim, coefficients, closure, h, u"
   size --case ${GJ_BAD}/unknown-key.toml)
 granjump_error_test(case_wrong_type 2 "wrong-type.toml: key 'h' must be a number \\(m\\), got a string"
   size --case ${GJ_BAD}/wrong-type.toml)

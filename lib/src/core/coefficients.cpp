@@ -103,6 +103,88 @@ FidelityBias read_bias(const toml::table& b, const fs::path& file) {
   return f;
 }
 
+// [lo, hi] of finite numbers, lo <= value <= hi.
+std::array<double, 2> interval(const toml::table& t, const std::string& key, double value, const fs::path& file,
+                               const std::string& where) {
+  const toml::array* a = t[key].as_array();
+  const auto lo = a && a->size() == 2 ? (*a)[0].value<double>() : std::nullopt;
+  const auto hi = a && a->size() == 2 ? (*a)[1].value<double>() : std::nullopt;
+  if (!lo || !hi || !std::isfinite(*lo) || !std::isfinite(*hi) || !(*lo <= value && value <= *hi))
+    throw InputError(fmt::format("{}: key '{}{}' must be [lo, hi] of finite numbers with lo <= {} <= hi", file.string(),
+                                 where, key, value));
+  return {*lo, *hi};
+}
+
+const toml::table& subtable(const toml::table& t, const std::string& key, const fs::path& file,
+                            const std::string& where) {
+  const toml::table* s = t[key].as_table();
+  if (!s) throw InputError(fmt::format("{}: missing table [{}{}]", file.string(), where, key));
+  return *s;
+}
+
+// [closure]: the measured closure (manuals/theory.md sec. 3), as `granjump calibrate --closure` writes it.
+void read_closure(const toml::table& t, const fs::path& file, MeasuredClosure& c, ClosureRecord& r) {
+  const std::string w = "closure.";
+  r.name = required_string(t, "name", file, w + "name");
+  r.summary = required_string(t, "summary", file, w + "summary");
+  const double cases = detail::toml_number(t, "cases", file, "the number of calibration cases", w + "cases");
+  if (!(cases >= 2 && cases == std::floor(cases)))
+    throw InputError(fmt::format("{}: key '{}cases' = {}: expected a whole number >= 2", file.string(), w, cases));
+  r.cases = static_cast<std::size_t>(cases);
+  r.confidence = detail::toml_number(t, "confidence", file, "the intervals' level", w + "confidence");
+  if (!(r.confidence > 0.5 && r.confidence < 1))
+    throw InputError(fmt::format("{}: key '{}confidence' = {}: out of range, expected 0.5 < level < 1", file.string(), w,
+                                 r.confidence));
+  const toml::array* fr = t["froude_range"].as_array();
+  const auto lo = fr && fr->size() == 2 ? (*fr)[0].value<double>() : std::nullopt;
+  const auto hi = fr && fr->size() == 2 ? (*fr)[1].value<double>() : std::nullopt;
+  if (!lo || !hi || !(*lo > 1) || !std::isfinite(*hi) || !(*lo < *hi))
+    throw InputError(fmt::format("{}: key '{}froude_range' must be [lo, hi] with 1 < lo < hi finite", file.string(), w));
+  c.froude_lo = *lo, c.froude_hi = *hi;
+  r.family = detail::optional_toml_string(t, "family", file, w + "family").value_or("");
+  c.mu_scale = detail::toml_number(t, "mu_scale", file, "a number", w + "mu_scale");
+  r.mu_scale_interval = interval(t, "mu_scale_interval", c.mu_scale, file, w);
+  c.mu_offset = detail::optional_toml_number(t, "mu_offset", file, w + "mu_offset").value_or(0.0);
+  r.mu_offset_interval = t.contains("mu_offset") ? interval(t, "mu_offset_interval", c.mu_offset, file, w)
+                                                 : std::array<double, 2>{0, 0};
+  const toml::table& factors = subtable(t, "factors", file, w);
+  for (int i = 0; i < MeasuredClosure::factor_count; ++i) {
+    const std::string name = closure_factor_name(i), wf = w + "factors." + name + ".";
+    const toml::table& f = subtable(factors, name, file, w + "factors.");
+    c.intercept[i] = detail::toml_number(f, "intercept", file, "a number", wf + "intercept");
+    c.slope_ln_froude[i] = detail::toml_number(f, "slope_ln_F", file, "a number", wf + "slope_ln_F");
+    r.intercept_interval[i] = interval(f, "intercept_interval", c.intercept[i], file, wf);
+    r.slope_interval[i] = interval(f, "slope_ln_F_interval", c.slope_ln_froude[i], file, wf);
+    c.curvature_ln_froude[i] = detail::optional_toml_number(f, "curvature_ln_F2", file, wf + "curvature_ln_F2").value_or(0.0);
+    r.curvature_interval[i] = f.contains("curvature_ln_F2")
+                                  ? interval(f, "curvature_ln_F2_interval", c.curvature_ln_froude[i], file, wf)
+                                  : std::array<double, 2>{0, 0};
+    if (const double v = c.factor_minimum(i); !(v > 0))
+      throw InputError(fmt::format("{}: [{}factors.{}] falls to {} = {} inside froude_range: every factor must be > 0 "
+                                   "there", file.string(), w, name, name, v));
+  }
+  const toml::table& e = subtable(t, "h2_error", file, w);
+  const std::string we = w + "h2_error.";
+  r.h2_error_method = required_string(e, "method", file, we + "method");
+  auto count = [&](const char* key) {
+    const double v = detail::toml_number(e, key, file, "a whole number", we + key);
+    if (!(v >= 0 && v == std::floor(v)))
+      throw InputError(fmt::format("{}: key '{}{}' = {}: expected a whole number >= 0", file.string(), we, key, v));
+    return static_cast<std::size_t>(v);
+  };
+  r.h2_cases = count("cases"), r.h2_refused = count("refused");
+  auto fraction = [&](const char* key, bool sign) {
+    const double v = detail::toml_number(e, key, file, "a fraction", we + key);
+    if (!std::isfinite(v) || (!sign && v < 0))
+      throw InputError(fmt::format("{}: key '{}{}' = {}: expected a finite fraction{}", file.string(), we, key, v,
+                                   sign ? "" : " >= 0"));
+    return v;
+  };
+  r.h2_median_abs = fraction("median_abs", false), r.h2_p90_abs = fraction("p90_abs", false);
+  r.h2_max_abs = fraction("max_abs", false), r.h2_median_signed = fraction("median_signed", true);
+  c.active = true;
+}
+
 }  // namespace
 
 bool CoefficientDomain::recorded() const {
@@ -183,6 +265,12 @@ ScalingCoefficients load_coefficients(const std::string& spec, Dimension dim) {
     if (!b->is_table())
       throw InputError(fmt::format("{}: 'provenance.bias' must be a table ([provenance.bias])", file.string()));
     c.bias = read_bias(*b->as_table(), file);
+  }
+  if (const toml::node* cl = t.get("closure")) {
+    if (!cl->is_table()) throw InputError(fmt::format("{}: 'closure' must be a table ([closure])", file.string()));
+    ClosureRecord r;
+    read_closure(*cl->as_table(), file, c.closure, r);
+    c.closure_record = std::move(r);
   }
   return c;
 }

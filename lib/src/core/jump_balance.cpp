@@ -8,12 +8,41 @@
 
 namespace granjump {
 
+double MeasuredClosure::factor(int i, double froude) const noexcept {
+  const double x = std::log(std::fmin(std::fmax(froude, froude_lo), froude_hi));
+  return intercept[i] + x * (slope_ln_froude[i] + x * curvature_ln_froude[i]);
+}
+
+ClosureFactors MeasuredClosure::at(double froude) const noexcept {
+  if (!active) return {};
+  return {factor(0, froude), factor(1, froude), factor(2, froude), factor(3, froude), factor(4, froude)};
+}
+
+double MeasuredClosure::factor_minimum(int i) const noexcept {
+  double m = std::fmin(factor(i, froude_lo), factor(i, froude_hi));
+  if (curvature_ln_froude[i] != 0) {
+    const double vertex = -slope_ln_froude[i] / (2 * curvature_ln_froude[i]);
+    if (vertex > std::log(froude_lo) && vertex < std::log(froude_hi)) m = std::fmin(m, factor(i, std::exp(vertex)));
+  }
+  return m;
+}
+
+double MeasuredClosure::mu_eff(double mu_b, double tan_zeta) const noexcept {
+  return active ? mu_scale * std::fmin(mu_b, tan_zeta) + mu_offset : mu_b;
+}
+
+const char* closure_factor_name(int i) {
+  static constexpr const char* names[MeasuredClosure::factor_count] = {"k_in", "k_out", "flux_in", "flux_out",
+                                                                       "holdup"};
+  return i >= 0 && i < MeasuredClosure::factor_count ? names[i] : "?";
+}
+
 std::array<double, 4> belanger_cubic_coefficients(const BalanceInput& in) {
   const double R = in.density_ratio;
-  return {2.0 * in.froude_sq,                              // a0
-          -(2.0 * in.froude_sq + in.k + in.lambda) * R,    // a1
-          -in.lambda * R * R,                              // a2
-          in.k * R * R};                                   // a3
+  return {2.0 * in.flux_out * in.froude_sq,                                        // a0
+          -(2.0 * in.flux_in * in.froude_sq + in.k * in.k_in_factor + in.lambda) * R,  // a1
+          -in.lambda * R * R,                                                      // a2
+          in.k * in.k_out_factor * R * R};                                         // a3
 }
 
 namespace {
@@ -74,7 +103,7 @@ BalanceSolution solve_augmented_belanger(const BalanceInput& in) noexcept {
     if (!(H > 1.0)) continue;
     any_above_one = true;
     const double fr2_down = in.froude_sq / (R2 * H * H * H);
-    if (fr2_down < in.k) {
+    if (in.flux_out * fr2_down < in.k * in.k_out_factor) {
       sol.status = BalanceStatus::ok;
       sol.height_ratio = H;
       sol.chosen_index = i;
@@ -123,7 +152,7 @@ BalanceSolution solve_augmented_belanger_largest(const BalanceInput& in) noexcep
       !(H > inflection))
     return solve_augmented_belanger(in);
   const double fr2_down = in.froude_sq / (in.density_ratio * in.density_ratio * H * H * H);
-  if (!(fr2_down < in.k)) return solve_augmented_belanger(in);
+  if (!(in.flux_out * fr2_down < in.k * in.k_out_factor)) return solve_augmented_belanger(in);
   BalanceSolution sol;
   sol.status = BalanceStatus::ok;
   sol.height_ratio = H;
@@ -134,6 +163,10 @@ BalanceSolution solve_augmented_belanger_largest(const BalanceInput& in) noexcep
 }
 
 std::string explain_root_choice(const BalanceInput& in, const BalanceSolution& sol) {
+  // The paper's closure keeps its plain names; a measured closure names b2 and k2.
+  const char* fr2 = in.flux_out == 1.0 ? "Fr2^2" : "b2 Fr2^2";
+  const char* k = in.k_in_factor == in.k_out_factor ? "k" : "k2";
+  const double k2 = in.k * in.k_out_factor;
   std::string roots;
   for (int i = 0; i < sol.real_root_count; ++i)
     roots += fmt::format("{}{:.6g}", i ? ", " : "", sol.real_roots[i]);
@@ -141,13 +174,13 @@ std::string explain_root_choice(const BalanceInput& in, const BalanceSolution& s
     case BalanceStatus::ok:
       return fmt::format(
           "cubic has {} real root(s) [{}]; took H = {:.6g}, the largest root with H > 1 whose "
-          "downstream state is subcritical (Fr2^2 = {:.4g} < k = {:g})",
-          sol.real_root_count, roots, sol.height_ratio, sol.downstream_froude_sq, in.k);
+          "downstream state is subcritical ({} = {:.4g} < {} = {:g})",
+          sol.real_root_count, roots, sol.height_ratio, fr2, in.flux_out * sol.downstream_froude_sq, k, k2);
     case BalanceStatus::no_subcritical_root:
       return fmt::format(
           "cubic has {} real root(s) [{}]; every root with H > 1 leaves a supercritical downstream "
-          "flow (Fr2^2 >= k = {:g}), so no standing jump balances",
-          sol.real_root_count, roots, in.k);
+          "flow ({} >= {} = {:g}), so no standing jump balances",
+          sol.real_root_count, roots, fr2, k, k2);
     case BalanceStatus::no_root_above_one:
       break;
   }

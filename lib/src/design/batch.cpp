@@ -200,9 +200,16 @@ std::string run_batch_text(const std::string& csv, const std::string& source, co
         fail(fmt::format("row {}: {}", row, e.what()));
       }
     }
+    ChainCoefficients chain;
     if (status.empty()) {
-      const ChainStatus st =
-          evaluate_chain(input.chain, {set->alpha, set->beta, set->gamma}, o, BalanceRoots::physical);
+      try {
+        chain = chain_coefficients(input, *set);
+      } catch (const InputError& e) {
+        fail(fmt::format("row {}: {}", row, e.what()));
+      }
+    }
+    if (status.empty()) {
+      const ChainStatus st = evaluate_chain(input.chain, chain, o, BalanceRoots::physical);
       if (st == ChainStatus::not_representable)
         fail(
             fmt::format("row {}: the inputs (h = {} m, u = {} m/s, d = {} m, rho_p = {} kg/m^3) give {} beyond "

@@ -111,6 +111,8 @@ ChainStatus finish(const ChainInput& in, double cos_z, ChainStatus status, Chain
     out.balance.height_ratio = out.balance.condition_number = out.balance.residual_relative = 0;
     if (status == ChainStatus::subcritical) {
       out.length_over_h = out.length_over_d = out.length_m = out.lambda = out.height_ratio_classic = 0;
+      out.closure = ClosureFactors{};
+      out.mu_closure = 0;
       out.density_ratio = in.phi_down / in.phi;
       out.balance = BalanceSolution{};
     }
@@ -188,10 +190,14 @@ ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, Cha
   out.length_m = out.length_over_h * in.h_m;
 
   out.density_ratio = in.phi_down / in.phi;
-  out.lambda = out.length_over_h * (trig.tan_z - in.mu_eff);
+  // The closure: the paper's (factors 1, mu_eff as given) or a measured one at the balance's F.
+  out.closure = c.closure.at(law_F);
+  out.mu_closure = c.closure.mu_eff(in.mu_eff, trig.tan_z);
+  out.lambda = out.closure.holdup * out.length_over_h * (trig.tan_z - out.mu_closure);
   // Near-critical: the balance at F_c (Fr_c = F_c sqrt(phi), eq. 2.1-2.2), then H interpolated below.
   const double fr_balance = out.near_critical ? near_critical_froude * std::sqrt(in.phi) : out.froude_classic;
-  const BalanceInput bal{fr_balance * fr_balance, out.density_ratio, out.lambda, in.k};
+  const BalanceInput bal{fr_balance * fr_balance, out.density_ratio, out.lambda,         in.k,
+                         out.closure.k_in,          out.closure.k_out,     out.closure.flux_in, out.closure.flux_out};
   if (!balance_representable(bal)) {
     out.unrepresentable = std::isfinite(bal.froude_sq) ? "the balance cubic (Fr^2, lambda = (L/h)(tan zeta - mu_eff))"
                                                        : "Fr^2 = u^2/(g h cos zeta)";

@@ -47,11 +47,11 @@ DesignCase read_case_file(const std::filesystem::path& file) {
   const std::string where = file.string();
   for (const auto& [key_node, node] : t) {
     const std::string key(key_node.str());
-    if (key == "dim" || key == "coefficients") {
+    if (key == "dim" || key == "coefficients" || key == "closure") {
       const auto s = node.value<std::string>();
       if (!s || !node.is_string())
         throw InputError(fmt::format("{}: key '{}' must be a string", where, key));
-      (key == "dim" ? c.dim : c.coefficients) = *s;
+      (key == "dim" ? c.dim : key == "closure" ? c.closure : c.coefficients) = *s;
       c.origin[key] = where;
       continue;
     }
@@ -60,7 +60,7 @@ DesignCase read_case_file(const std::filesystem::path& file) {
       if (key == f.key) field = &f;
     if (key == bulk_density_field().key) field = &bulk_density_field();
     if (!field) {
-      std::string known = "dim, coefficients";
+      std::string known = "dim, coefficients, closure";
       for (const auto& f : design_fields()) known += fmt::format(", {}", f.key);
       known += fmt::format(", {}", bulk_density_field().key);
       throw InputError(fmt::format("{}: unknown key '{}'; known keys: {}", where, key, known));
@@ -87,6 +87,8 @@ void overlay(DesignCase& base, const DesignCase& over) {
   if (over.coefficients)
     base.coefficients = over.coefficients,
     base.origin["coefficients"] = over.origin.count("coefficients") ? over.origin.at("coefficients") : "";
+  if (over.closure)
+    base.closure = over.closure, base.origin["closure"] = over.origin.count("closure") ? over.origin.at("closure") : "";
 }
 
 namespace {
@@ -128,6 +130,11 @@ DesignInput resolve_design_input(const DesignCase& c) {
   else if (dim == "3d") in.dim = Dimension::three_d;
   else throw InputError(fmt::format("dim{} = '{}': expected '2d' or '3d'", origin_of(c, "dim"), dim));
   in.coefficients = c.coefficients.value_or(default_coefficient_set());
+  in.closure = c.closure.value_or("");
+  if (!in.closure.empty() && in.closure != "measured" && in.closure != "paper")
+    throw InputError(fmt::format("closure{} = '{}': expected 'measured' (the coefficient set's closure calibrated on "
+                                 "measured momentum budgets) or 'paper' (mu_eff = mu_b, k = 1, trapezoid hold-up)",
+                                 origin_of(c, "closure"), in.closure));
 
   ChainInput& x = in.chain;
   x.h_m = checked(c, "h", {}, chain_input_range::h, "h > 0 m");
@@ -173,6 +180,7 @@ DesignInput resolve_design_input(const DesignCase& c) {
   x.mu_eff = c.mu_eff ? checked(c, "mu_eff", {}, chain_input_range::friction, "mu_eff >= 0") : *in.mu_b;
   if (c.mu) in.mu = checked(c, "mu", {}, [](double v) { return v > 0; }, "mu > 0");
   x.k = checked(c, "k", 1.0, chain_input_range::k, "k > 0");
+  in.k_defaulted = !c.k;
   if (bulk && c.phi && !c.rho_p) {
     x.rho_p_kg_m3 = *bulk / x.phi;
     in.density_relation =
@@ -264,12 +272,50 @@ std::vector<std::string> domain_warnings(const DesignInput& in, const ChainOutpu
                   c.name, c.source_file, outside)};
 }
 
+ChainCoefficients chain_coefficients(const DesignInput& in, const ScalingCoefficients& c) {
+  ChainCoefficients chain{c.alpha, c.beta, c.gamma};
+  if (in.closure == "paper") return chain;
+  if (!c.closure.active) {
+    if (in.closure == "measured")
+      throw InputError(fmt::format("closure = 'measured': coefficient set '{}' ({}) has no measured closure "
+                                   "([closure]); use closure = 'paper' or a set that has one",
+                                   c.name, c.source_file));
+    return chain;
+  }
+  for (const auto& [given, key] : {std::pair{!in.mu_eff_defaulted, "mu_eff"}, std::pair{!in.k_defaulted, "k"}})
+    if (given)
+      throw InputError(fmt::format(
+          "{} is an input of the paper's closure only: coefficient set '{}' carries the measured closure '{}', "
+          "which computes the jump's friction and earth pressures from mu_b and F; remove {}, or set closure = "
+          "'paper' (--closure paper) to use it",
+          key, c.name, c.closure_record ? c.closure_record->name : "measured", key));
+  chain.closure = c.closure;
+  return chain;
+}
+
+std::string closure_summary(const ChainCoefficients& chain, const ScalingCoefficients& c) {
+  if (!chain.closure.active || !c.closure_record)
+    return c.closure_record ? fmt::format("closure: paper's (mu_eff = mu_b unless given, k = 1, trapezoid hold-up), "
+                                          "asked for; the set's measured closure '{}' has h2 error median {:.1f} %, "
+                                          "p90 {:.1f} % (leave-one-out, {} cases)",
+                                          c.closure_record->name, 100 * c.closure_record->h2_median_abs,
+                                          100 * c.closure_record->h2_p90_abs, c.closure_record->h2_cases)
+                            : "closure: paper's (mu_eff = mu_b unless given, k = 1, trapezoid hold-up); its h2 error "
+                              "is not measured for this coefficient set";
+  const ClosureRecord& r = *c.closure_record;
+  return fmt::format("closure: '{}' (measured momentum budgets, {} cases, F {:g}-{:g}): h2 error median {:.1f} %, "
+                     "p90 {:.1f} %, max {:.1f} %, {} of {} refused ({})",
+                     r.name, r.cases, chain.closure.froude_lo, chain.closure.froude_hi, 100 * r.h2_median_abs,
+                     100 * r.h2_p90_abs, 100 * r.h2_max_abs, r.h2_refused, r.h2_cases, r.h2_error_method);
+}
+
 DesignResult size_dam(const DesignInput& input, const ScalingCoefficients& coefficients) {
   DesignResult r;
   r.input = input;
   r.coefficients = coefficients;
-  const ChainStatus status =
-      evaluate_chain(input.chain, {coefficients.alpha, coefficients.beta, coefficients.gamma}, r.out);
+  r.chain = chain_coefficients(input, coefficients);
+  r.closure = closure_summary(r.chain, coefficients);
+  const ChainStatus status = evaluate_chain(input.chain, r.chain, r.out);
   const ChainOutput& o = r.out;
   const ChainInput& x = input.chain;
   if (status == ChainStatus::not_representable) {
@@ -285,7 +331,8 @@ DesignResult size_dam(const DesignInput& input, const ScalingCoefficients& coeff
                     representable_limit, x.h_m, x.u_m_s, x.d_m, x.rho_p_kg_m3));
   }
   const double fr_balance = o.near_critical ? near_critical_froude * std::sqrt(x.phi) : o.froude_classic;
-  const BalanceInput bal{fr_balance * fr_balance, o.density_ratio, o.lambda, x.k};
+  const BalanceInput bal{fr_balance * fr_balance, o.density_ratio, o.lambda,          x.k,
+                         o.closure.k_in,            o.closure.k_out,   o.closure.flux_in, o.closure.flux_out};
   if (status == ChainStatus::subcritical)
     r.jump_absent_reason = fmt::format(
         "no standing jump: incoming flow is subcritical, F = {:.6g} <= 1 "
@@ -301,6 +348,12 @@ DesignResult size_dam(const DesignInput& input, const ScalingCoefficients& coeff
   }
   r.warnings = studied_range_warnings(input);
   for (auto& w : domain_warnings(input, o, coefficients)) r.warnings.push_back(std::move(w));
+  if (const MeasuredClosure& mc = r.chain.closure;
+      mc.active && o.froude_minus_one > 0 && (o.froude < mc.froude_lo || o.froude > mc.froude_hi))
+    r.warnings.push_back(fmt::format("F = {:.4g} is outside the measured closure's calibrated range F {:g}-{:g}: its "
+                                     "factors are held at their values at F = {:g}",
+                                     o.froude, mc.froude_lo, mc.froude_hi,
+                                     o.froude < mc.froude_lo ? mc.froude_lo : mc.froude_hi));
   if (coefficients.provisional)
     r.warnings.push_back(fmt::format("coefficients '{}' are PROVISIONAL: derived from facts the paper states, not "
                                      "fitted to simulations ({}); treat L and the heights as indicative",

@@ -45,6 +45,7 @@ std::string DesignResult::brief_report() const {
         "jump criterion absent: {}\n"
         "load on the dam {:.4g} kN/m (the incoming flow); F = {:.4g}, coefficients {}\n",
         jump_absent_reason, o.load_per_width_n_m / 1e3, o.froude, set);
+  s += closure + "\n";
   for (const auto& w : warnings) s += fmt::format("warning: {}\n", w);
   return s;
 }
@@ -63,9 +64,13 @@ std::string DesignResult::full_report() const {
   s += fmt::format("  grain diameter d       {:10.4g} m (h/d = {:.4g})\n", x.d_m, x.h_m / x.d_m);
   s += fmt::format("  phi behind the jump    {:10.4g} -{}\n", x.phi_down,
                    input.phi_down_defaulted ? " (default: random close packing, sec. 2.2)" : "");
-  s += fmt::format("  mu_eff over the jump   {:10.4g} -{}\n", x.mu_eff,
-                   input.mu_eff_defaulted ? " (default: = mu_b, grains slide on a smooth base)" : "");
-  s += fmt::format("  earth pressure k       {:10.4g} -\n", x.k);
+  if (chain.closure.active) {
+    s += fmt::format("  mu_b                   {:10.4g} -\n", x.mu_eff);
+  } else {
+    s += fmt::format("  mu_eff over the jump   {:10.4g} -{}\n", x.mu_eff,
+                     input.mu_eff_defaulted ? " (default: = mu_b, grains slide on a smooth base)" : "");
+    s += fmt::format("  earth pressure k       {:10.4g} -\n", x.k);
+  }
   s += fmt::format("  grain density rho_p    {:10.4g} kg/m^3\n", x.rho_p_kg_m3);
   s += fmt::format("  bulk density phi rho_p {:10.4g} kg/m^3{}\n\n", x.phi * x.rho_p_kg_m3,
                    input.density_relation.empty() ? "" : fmt::format(" ({})", input.density_relation));
@@ -80,6 +85,12 @@ std::string DesignResult::full_report() const {
                      o.length_over_h, o.length_over_d);
     s += fmt::format("  height ratio h2/h, augmented        {:10.5g}   lambda = {:.4g}, R = {:.4g}\n", o.height_ratio,
                      o.lambda, o.density_ratio);
+    if (chain.closure.active)
+      s += fmt::format("  measured closure at F = {:.4g}: k_in {:.4g}, k_out {:.4g}, flux factors {:.4g} / {:.4g}, "
+                       "hold-up {:.4g}, mu_eff {:.4g}\n",
+                       std::fmin(std::fmax(o.froude, chain.closure.froude_lo), chain.closure.froude_hi),
+                       o.closure.k_in, o.closure.k_out, o.closure.flux_in, o.closure.flux_out, o.closure.holdup,
+                       o.mu_closure);
     s += fmt::format("  height ratio h2/h, classic          {:10.5g}\n", o.height_ratio_classic);
     s += fmt::format("  height behind the jump h2           {:10.4g} m\n", o.downstream_height_m);
     s += fmt::format("  speed behind the jump u2            {:10.4g} m/s\n", o.downstream_velocity_m_s);
@@ -113,6 +124,7 @@ std::string DesignResult::full_report() const {
       has_jump() ? "" : "; of the incoming flow");
   s += fmt::format("Coefficients: {}\n  {}\n  from {}\n", coefficient_line(coefficients), coefficients.provenance,
                    coefficients.source_file);
+  s += fmt::format("Closure of the balance (h2, the dam height): {}\n", closure);
   if (!warnings.empty()) s += "\nWarnings\n";
   for (const auto& w : warnings) s += fmt::format("  - {}\n", w);
   return s;
@@ -146,6 +158,9 @@ std::string DesignResult::to_json() const {
                  {"downstream_froude_mass_holdup", o.downstream_froude},
                  {"lambda", o.lambda},
                  {"density_ratio", o.density_ratio},
+                 {"closure_factors", {{"k_in", o.closure.k_in}, {"k_out", o.closure.k_out},
+                                      {"flux_in", o.closure.flux_in}, {"flux_out", o.closure.flux_out},
+                                      {"holdup", o.closure.holdup}, {"mu_eff", o.mu_closure}}},
                  {"balance_roots", roots},
                  {"balance_residual_relative", o.balance.residual_relative},
                  {"balance_condition_number", o.balance.condition_number},
@@ -175,6 +190,17 @@ std::string DesignResult::to_json() const {
                        {"alpha", coefficients.alpha},      {"beta", coefficients.beta},
                        {"gamma", coefficients.gamma},      {"gamma_log_sd", coefficients.gamma_log_sd},
                        {"provenance", coefficients.provenance}, {"file", coefficients.source_file}};
+  j["closure"] = {{"name", chain.closure.active && coefficients.closure_record ? coefficients.closure_record->name
+                                                                                : std::string("paper")},
+                  {"measured", chain.closure.active},
+                  {"summary", closure}};
+  if (chain.closure.active && coefficients.closure_record) {
+    const ClosureRecord& c = *coefficients.closure_record;
+    j["closure"]["h2_error"] = {{"method", c.h2_error_method}, {"cases", c.h2_cases},       {"refused", c.h2_refused},
+                                {"median_abs", c.h2_median_abs}, {"p90_abs", c.h2_p90_abs}, {"max_abs", c.h2_max_abs},
+                                {"median_signed", c.h2_median_signed}};
+    j["closure"]["froude_range"] = {chain.closure.froude_lo, chain.closure.froude_hi};
+  }
   j["warnings"] = warnings;
   return j.dump(2) + "\n";
 }

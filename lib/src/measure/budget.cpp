@@ -393,4 +393,24 @@ std::string MomentumBudget::text_report() const {
   return s;
 }
 
+std::optional<ClosureTerms> closure_terms(const MomentumBudget& b) {
+  if (!b.contacts || !b.start.k_hydrostatic || !b.end.k_hydrostatic || !b.base_shear || !b.residual ||
+      !b.residual_standard_error)
+    return std::nullopt;
+  const double q1 = b.start.mass_holdup * b.start.u_m_s;
+  const double weight_normal = gravity_m_s2 * std::cos(degrees_to_radians(b.slope_deg)) * b.held_mass;
+  if (!(q1 > 0) || !(b.held_mass_trapezoid > 0) || !(weight_normal > 0) || !(b.flux_in > 0)) return std::nullopt;
+  ClosureTerms t;
+  t.k_in = *b.start.k_hydrostatic, t.k_out = *b.end.k_hydrostatic;
+  t.flux_in = b.start.flux_over_closure;
+  t.flux_out = b.end.momentum_flux * b.end.mass_holdup / (q1 * q1);
+  t.holdup = b.held_mass / b.held_mass_trapezoid;
+  t.mu = -*b.base_shear / weight_normal;
+  t.residual = *b.residual / b.flux_in;
+  t.residual_se = *b.residual_standard_error / b.flux_in;
+  for (double v : {t.k_in, t.k_out, t.flux_in, t.flux_out, t.holdup, t.mu, t.residual, t.residual_se})
+    if (!std::isfinite(v)) return std::nullopt;
+  return t;
+}
+
 }  // namespace granjump::measure

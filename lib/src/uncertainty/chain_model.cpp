@@ -112,6 +112,20 @@ ChainSweepModel::ChainSweepModel(const SweepSpec& spec, const ScalingCoefficient
   if (!spec.find("mu_b") && !spec.find("mu_eff"))
     throw InputError(fmt::format("{}: missing input 'mu_b' (basal friction): give mu_b, or mu_eff for the jump", where));
   mu_eff_follows_mu_b_ = !spec.find("mu_eff");
+  // The closure: the set's measured one unless the spec asks for the paper's (same rule as `size`).
+  if (spec.closure == "measured" && !coefficients.closure.active)
+    throw InputError(fmt::format("{}: closure = 'measured': coefficient set '{}' ({}) has no measured closure "
+                                 "([closure]); use closure = 'paper' or a set that has one",
+                                 where, coefficients.name, coefficients.source_file));
+  if (spec.closure != "paper" && coefficients.closure.active) {
+    for (const char* key : {"mu_eff", "k"})
+      if (spec.find(key))
+        throw InputError(fmt::format(
+            "{}: {} is an input of the paper's closure only: coefficient set '{}' carries a measured closure, which "
+            "computes the jump's friction and earth pressures from mu_b and F; remove {}, or set closure = 'paper'",
+            where, key, coefficients.name, key));
+    closure_ = coefficients.closure;
+  }
 
   // Fixed values: checked once, with the ranges of `size`.
   auto single = [&](const char* key, double fallback, bool (*ok)(double), const char* range) {
@@ -239,7 +253,7 @@ void ChainSweepModel::evaluate_detailed(std::size_t n, const double* const* inpu
     SampleCause cause = check(x, gamma);
     if (cause == SampleCause::valid) {
       // gamma uncertain: beta fixed, alpha = gamma / beta (gamma = alpha beta, sec. 4.2).
-      switch (evaluate_chain(x, {gamma / beta_, beta_, gamma}, o, BalanceRoots::physical)) {
+      switch (evaluate_chain(x, {gamma / beta_, beta_, gamma, closure_}, o, BalanceRoots::physical)) {
         case ChainStatus::ok: break;
         case ChainStatus::subcritical: cause = SampleCause::subcritical; break;
         case ChainStatus::no_balance_root: cause = SampleCause::no_balance_root; break;

@@ -22,7 +22,7 @@ const SpecInput* SweepSpec::find(const std::string& key) const {
 }
 
 std::vector<std::string> sweep_spec_keys() {
-  std::vector<std::string> keys{"dim", "coefficients"};
+  std::vector<std::string> keys{"dim", "coefficients", "closure"};
   for (const auto& f : design_fields()) keys.emplace_back(f.key);
   keys.emplace_back("gamma");
   keys.emplace_back("correlation");
@@ -118,6 +118,13 @@ SweepSpec read_sweep_spec(const std::filesystem::path& file) {
   if (auto c = t["coefficients"]) {
     if (!c.is_string()) throw InputError(fmt::format("{}: key 'coefficients' must be a string", f));
     s.coefficients = *c.value<std::string>();
+  }
+  if (auto c = t["closure"]) {
+    if (!c.is_string()) throw InputError(fmt::format("{}: key 'closure' must be a string, \"measured\" or \"paper\"", f));
+    s.closure = *c.value<std::string>();
+    if (s.closure != "measured" && s.closure != "paper")
+      throw InputError(fmt::format("{}: closure = '{}': expected 'measured' (the coefficient set's closure calibrated "
+                                   "on measured momentum budgets) or 'paper'", f, s.closure));
   }
   auto read_input = [&](const std::string& key, const std::string& unit) {
     const toml::node* node = t.get(key);

@@ -8,4 +8,5 @@ target_sources(granjump PRIVATE
   case_set.cpp
   validate.cpp
   closure_check.cpp
+  closure_calibration.cpp
   plot.cpp)

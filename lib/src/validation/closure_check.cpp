@@ -65,6 +65,16 @@ H2Prediction predict_unscored(const CaseResult& r, Closure c, const ScalingCoeff
       const double lambda = r.length_over_h() * (std::tan(slope) - r.mu_b);  // (L/h)(tan zeta - mu_eff), mu_eff = mu_b
       return from_balance(r, BalanceInput{fr * fr, R, lambda, 1.0});
     }
+    case Closure::measured: {
+      if (!coef.closure.active)
+        return not_computable(fmt::format("coefficient set '{}' has no measured closure", coef.name));
+      if (!finite(r.phi_star)) return not_computable("phi* not measured");
+      if (!finite(r.mu_b)) return not_computable("mu_b not given");
+      const ClosureFactors f = coef.closure.at(r.froude());
+      const double mu = coef.closure.mu_eff(r.mu_b, std::tan(slope));
+      const double lambda = f.holdup * r.length_over_h() * (std::tan(slope) - mu);  // c (L/h)(tan zeta - mu_eff)
+      return from_balance(r, BalanceInput{fr * fr, R, lambda, 1.0, f.k_in, f.k_out, f.flux_in, f.flux_out});
+    }
     case Closure::size: {
       if (!finite(r.phi_star)) return not_computable("phi* not measured");
       if (!finite(r.mu_b)) return not_computable("mu_b not given");
@@ -73,8 +83,10 @@ H2Prediction predict_unscored(const CaseResult& r, Closure c, const ScalingCoeff
       in.h_m = r.h_m, in.u_m_s = r.u_m_s, in.phi = r.phi, in.slope_rad = slope, in.d_m = r.d_m;
       in.phi_down = r.phi_star, in.mu_eff = r.mu_b, in.k = 1.0;
       ChainOutput out;
-      const ChainStatus st = evaluate_chain(in, ChainCoefficients{coef.alpha, coef.beta, coef.gamma}, out);
+      const ChainStatus st = evaluate_chain(in, ChainCoefficients{coef.alpha, coef.beta, coef.gamma, coef.closure}, out);
       switch (st) {
+        case ChainStatus::not_representable:
+          return not_computable(fmt::format("the chain's {} is not representable", out.unrepresentable));
         case ChainStatus::ok: {
           H2Prediction p;
           p.status = H2Status::predicted;
@@ -87,7 +99,10 @@ H2Prediction predict_unscored(const CaseResult& r, Closure c, const ScalingCoeff
         case ChainStatus::no_subcritical_root:
           return refused(fmt::format("L/h = {:.4g} from (4.4): {}", out.length_over_h,
                                      explain_root_choice(BalanceInput{out.froude_classic * out.froude_classic,
-                                                                      out.density_ratio, out.lambda, in.k},
+                                                                      out.density_ratio, out.lambda, 1.0,
+                                                                      out.closure.k_in, out.closure.k_out,
+                                                                      out.closure.flux_in,
+                                                                      out.closure.flux_out},
                                                          out.balance)));
       }
       break;
@@ -113,6 +128,8 @@ const char* to_string(Closure c) {
       return "lambda0";
     case Closure::size:
       return "size";
+    case Closure::measured:
+      return "measured";
   }
   return "?";
 }
@@ -126,7 +143,10 @@ const char* describe(Closure c) {
     case Closure::lambda_zero_measured_R:
       return "lambda = 0 with the measured R = phi*/phi";
     case Closure::size:
-      return "granjump size: L/h from (4.4) with the coefficient set, mu_eff = mu_b, k = 1, phi2 = phi*";
+      return "granjump size: L/h from (4.4) with the coefficient set and its default closure, phi2 = phi*";
+    case Closure::measured:
+      return "the coefficient set's measured closure (budget-calibrated k, flux factors, hold-up, mu_eff), measured L "
+             "and phi*/phi";
   }
   return "?";
 }
@@ -141,6 +161,13 @@ const char* to_string(H2Status s) {
       return "not_computable";
   }
   return "?";
+}
+
+H2Prediction predict_h2_with_closure(const CaseResult& r, const MeasuredClosure& closure) {
+  ScalingCoefficients set;
+  set.name = "calibration";
+  set.closure = closure;
+  return predict_h2(r, Closure::measured, set);
 }
 
 H2Prediction predict_h2(const CaseResult& r, Closure c, const ScalingCoefficients& coefficients) {

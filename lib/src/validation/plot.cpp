@@ -105,13 +105,16 @@ std::vector<std::string> write_validation_plots(const ValidationRun& run, const 
   gp += "unset logscale\nunset cblabel\nset xlabel 'measured h2 = h* at the jump end [m]'\n";
   gp += "set ylabel 'predicted h2 [m]'\nset key top left box opaque\nset xrange [0:*]\nset yrange [0:*]\n";
   gp += fmt::format(
-      "set title 'h2 per closure (filled 2-D, open 3-D; dotted: +-15 %); no root: augmented {}, size {} cases'\n",
-      refused[static_cast<int>(Closure::augmented_measured_L)], refused[static_cast<int>(Closure::size)]);
-  const char* colours[closure_count] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
-  const int filled[closure_count] = {7, 5, 9, 13}, open[closure_count] = {6, 4, 8, 12};
+      "set title 'h2 per closure (filled 2-D, open 3-D; dotted: +-15 %); no root: augmented {}, measured {}, size {} "
+      "cases'\n",
+      refused[static_cast<int>(Closure::augmented_measured_L)], refused[static_cast<int>(Closure::measured)],
+      refused[static_cast<int>(Closure::size)]);
+  // by position in all_closures, the order of the data columns
+  const char* colours[closure_count] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd"};
+  const int filled[closure_count] = {7, 5, 9, 11, 13}, open[closure_count] = {6, 4, 8, 10, 12};
   std::string plot = "plot ";
-  for (const Closure k : all_closures) {
-    const int i = static_cast<int>(k);
+  for (std::size_t i = 0; i < all_closures.size(); ++i) {
+    const Closure k = all_closures[i];
     plot += fmt::format("e u ($1==0?$2:NaN):{} w p pt {} ps 1.3 lc rgb '{}' t '{}', ", 3 + i, filled[i], colours[i],
                         to_string(k));
     plot += fmt::format("e u ($1==1?$2:NaN):{} w p pt {} ps 1.5 lc rgb '{}' notitle, ", 3 + i, open[i], colours[i]);

@@ -49,6 +49,12 @@ double CaseResult::length_over_h() const { return L_m / h_m; }
 double CaseResult::length_over_d() const { return L_m / d_m; }
 double CaseResult::slip_ratio() const { return u_s_m_s / u_m_s; }
 double CaseResult::friction_ratio() const { return mu_b / mu; }
+bool CaseResult::has_budget() const {
+  for (double v : {budget_residual, budget_residual_se, budget_k_in, budget_k_out, budget_flux_in, budget_flux_out,
+                   budget_holdup, budget_mu})
+    if (!finite(v)) return false;
+  return true;
+}
 
 namespace {
 
@@ -68,7 +74,15 @@ const std::vector<NumberColumn>& number_columns() {
       {"u_s_m_s", &CaseResult::u_s_m_s, false, true},    {"L_m", &CaseResult::L_m, true, true},
       {"h_star_m", &CaseResult::h_star_m, false, true},  {"u_star_m_s", &CaseResult::u_star_m_s, false, false},
       {"phi_star", &CaseResult::phi_star, false, true},  {"bagnold_r2", &CaseResult::bagnold_r2, false, false},
-      {"wall_time_s", &CaseResult::wall_time_s, false, false}};
+      {"wall_time_s", &CaseResult::wall_time_s, false, false},
+      {"budget_residual", &CaseResult::budget_residual, false, false},
+      {"budget_residual_se", &CaseResult::budget_residual_se, false, true},
+      {"budget_k_in", &CaseResult::budget_k_in, false, true},
+      {"budget_k_out", &CaseResult::budget_k_out, false, true},
+      {"budget_flux_in", &CaseResult::budget_flux_in, false, true},
+      {"budget_flux_out", &CaseResult::budget_flux_out, false, true},
+      {"budget_holdup", &CaseResult::budget_holdup, false, true},
+      {"budget_mu", &CaseResult::budget_mu, false, false}};
   return cols;
 }
 

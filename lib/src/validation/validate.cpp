@@ -77,7 +77,7 @@ std::vector<CaseResult> ValidationRun::table() const {
 std::string ValidationRun::predictions_csv() const {
   std::string s =
       "case,dim,F,Fs,L_m,L_41_m,L_43_m,error_41,error_43,L_over_h,L_43_over_h,u_s_m_s,u_s_42_m_s,error_u_s,"
-      "h_star_m,h2_size_m,error_h2_size\n";
+      "h_star_m,h2_size_m,error_h2_size,h2_measured_m,error_h2_measured\n";
   auto f = [](double x) { return finite(x) ? fmt::format("{}", x) : std::string(); };
   for (const auto& c : cases) {
     if (!c.has_result) continue;
@@ -87,8 +87,9 @@ std::string ValidationRun::predictions_csv() const {
                      f(r.froude_basal()), f(r.L_m), f(p.L_41_m), f(p.L_43_m), f(p.error_41), f(p.error_43),
                      f(r.length_over_h()), f(p.L_43_m / r.h_m), f(r.u_s_m_s), f(p.u_s_42_m_s), f(p.error_u_s));
     s.pop_back();  // the h2 of the size closure (closure_check.h), with this run's coefficient set
-    const H2Prediction h2 = predict_h2(r, Closure::size, r.dim == Dimension::two_d ? coefficients_2d : coefficients_3d);
-    s += fmt::format(",{},{},{}\n", f(r.h_star_m), f(h2.h2_m), f(h2.error));
+    const auto& coef = r.dim == Dimension::two_d ? coefficients_2d : coefficients_3d;
+    const H2Prediction h2 = predict_h2(r, Closure::size, coef), h2m = predict_h2(r, Closure::measured, coef);
+    s += fmt::format(",{},{},{},{},{}\n", f(r.h_star_m), f(h2.h2_m), f(h2.error), f(h2m.h2_m), f(h2m.error));
   }
   return s;
 }
@@ -230,6 +231,42 @@ std::vector<ValidationCase> chosen_cases(const ValidateOptions& o, const fs::pat
 }
 
 // A case whose result.csv exists: checked (one row, same fidelity, same thread class) and read into `out`.
+// The jump's momentum budget between its measured start and end (measure/budget.h), when the snapshots carry
+// contact side files: attached to m (measure.json) and, in the closure's terms, to the row. False without them.
+bool add_budget(const measure::SnapshotSet& set, measure::MeasureResult& m, CaseResult& r) {
+  std::string why;
+  const auto contacts = measure::read_contact_side_files(set, why);
+  if (!contacts) return false;
+  m.budget = measure::momentum_budget(set, &*contacts, why,
+                                      measure::budget_options(set, measure::MeasureOptions{}, m.start_m, m.end_m));
+  const auto t = measure::closure_terms(*m.budget);
+  if (!t) return false;
+  r.budget_residual = t->residual, r.budget_residual_se = t->residual_se;
+  r.budget_k_in = t->k_in, r.budget_k_out = t->k_out, r.budget_flux_in = t->flux_in, r.budget_flux_out = t->flux_out;
+  r.budget_holdup = t->holdup, r.budget_mu = t->mu;
+  return true;
+}
+
+// A resumed result without the budget whose snapshots carry contact files (a run from before validate measured
+// the budget): measured again, and only if the measurement reproduces the stored L and h* to rounding, the budget
+// is added to result.csv and measure.json.
+void add_budget_on_resume(const ValidateOptions& o, const fs::path& dir, CaseResult& r) {
+  if (r.has_budget() || !fs::is_directory(dir / "snapshots" / "contacts")) return;
+  const auto set = measure::read_snapshot_directory(dir / "snapshots");
+  measure::MeasureResult m = measure::measure_jump(set, measure::MeasureOptions{});
+  const auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * std::fabs(b); };
+  if (!same(m.length_m, r.L_m) || !same(m.downstream.h_m, r.h_star_m)) {
+    say(o, fmt::format("{}: snapshots give L = {} m, h* = {} m, not the stored {} m, {} m: budget not added", r.case_name,
+                       m.length_m, m.downstream.h_m, r.L_m, r.h_star_m));
+    return;
+  }
+  if (!add_budget(set, m, r)) return;
+  write_file_atomically(dir / "measure.json", m.to_json(false));
+  write_results_csv(dir / "result.csv", {r});
+  say(o, fmt::format("{}: momentum budget added from the snapshots' contact files (residual {:+.1f} % of the "
+                     "incoming momentum flux)", r.case_name, 100 * r.budget_residual));
+}
+
 void resume_result(const ValidateOptions& o, const ValidationCase& vc, const fs::path& dir, const std::string& fidelity,
                    const std::string& thread_class, const ScalingCoefficients& coef, CaseOutcome& out) {
   const fs::path result_file = dir / "result.csv";
@@ -263,6 +300,7 @@ void resume_result(const ValidateOptions& o, const ValidationCase& vc, const fs:
         "directory, or remove the file",
         result_file.string(), vc.name, result_class, thread_class, o.threads, result_class == "1" ? "1" : "2"));
   out.has_result = true, out.status = "resumed", out.result = rows[0];
+  add_budget_on_resume(o, dir, out.result);
   out.prediction = predict_case(out.result, coef);
   say(o, fmt::format("{}: result exists, not re-run ({})", vc.name, result_file.string()));
 }
@@ -391,15 +429,17 @@ ValidationRun run_validation(const ValidateOptions& o) {
     }
     say(o, fmt::format("{}: steady after {:.1f} s simulated ({:.0f} s wall); measuring", vc.name, sim.end_time_s, sim.wall_s));
     measure::MeasureResult m;
+    const auto snapshots = measure::read_snapshot_directory(dir / "snapshots");
     try {
-      m = measure::measure_jump(measure::read_snapshot_directory(dir / "snapshots"), measure::MeasureOptions{});
+      m = measure::measure_jump(snapshots, measure::MeasureOptions{});
     } catch (const NoJumpError& e) {
       record_failure(fmt::format("no jump measured: {}", e.what()));
       continue;
     }
-    write_file_atomically(dir / "measure.json", m.to_json(false));
     CaseResult& r = out.result;
     r = case_result(vc, m, sim, fidelity);
+    add_budget(snapshots, m, r);
+    write_file_atomically(dir / "measure.json", m.to_json(false));
     if (!(r.L_m > 0) || !(r.h_m > 0) || !(r.u_m_s > 0) || !(r.phi > 0)) {
       record_failure(fmt::format("measurement not usable: L = {} m, h = {} m, u = {} m/s, phi = {}", r.L_m, r.h_m, r.u_m_s, r.phi));
       continue;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "granjump/core/constants.h"
+#include "granjump/core/jump_balance.h"
 
 namespace granjump {
 
@@ -43,6 +44,24 @@ struct FidelityBias {
   double log_sd() const;
 };
 
+// A measured closure of the jump balance ([closure] table of the file; core/jump_balance.h MeasuredClosure),
+// calibrated by `granjump calibrate --closure` on the momentum budgets the DEM measured, with its intervals
+// and its leave-one-out error on h2, the quantity the dam height follows.
+struct ClosureRecord {
+  std::string name;     // e.g. "budget-dem-2d"
+  std::string summary;  // one line: what it was calibrated on
+  std::size_t cases = 0;
+  std::array<std::array<double, 2>, MeasuredClosure::factor_count> intercept_interval{}, slope_interval{},
+      curvature_interval{};
+  std::array<double, 2> mu_scale_interval{}, mu_offset_interval{};
+  std::string family;  // e.g. budget-lnF2
+  double confidence = 0.95;
+  // h2 error (h2_P - h2_M)/h2_M, leave-one-out over the calibration cases with their measured L and phi*
+  std::string h2_error_method;
+  std::size_t h2_cases = 0, h2_refused = 0;
+  double h2_median_abs = 0, h2_p90_abs = 0, h2_max_abs = 0, h2_median_signed = 0;
+};
+
 struct ScalingCoefficients {
   std::string name;          // e.g. "provisional", "dem"
   Dimension dim = Dimension::two_d;
@@ -56,6 +75,8 @@ struct ScalingCoefficients {
   std::string source_file;   // the file they were read from
   std::optional<FidelityBias> bias;  // recorded fidelity bias of gamma (not applied by the loader)
   std::string correction;            // non-empty once bias_corrected() applied the bias: what it did
+  MeasuredClosure closure;            // [closure]: inactive when the file has none (the paper's closure)
+  std::optional<ClosureRecord> closure_record;
 };
 
 // Directory holding the shipped data: $GRANJUMP_DATA_DIR, else the source tree's data/,

@@ -63,6 +63,7 @@ inline constexpr double near_critical_froude = 1.3928;
 
 struct ChainCoefficients {
   double alpha = 0, beta = 0, gamma = 0;
+  MeasuredClosure closure{};  // inactive: the paper's closure (k, mu_eff as the input gives them)
 };
 
 // ok: a standing jump forms. subcritical, no_balance_root, no_subcritical_root: no jump, but the dam
@@ -95,7 +96,9 @@ struct ChainOutput {
   bool near_critical = false;
   double near_critical_height_ratio = 0;
   double length_over_h = 0, length_over_d = 0, length_m = 0;  // (4.4), (4.3), L
-  double lambda = 0;                          // (L/h)(tan zeta - mu_eff)
+  double lambda = 0;                          // c (L/h)(tan zeta - mu_eff)
+  ClosureFactors closure;                     // the closure's factors at this F (1 each for the paper's)
+  double mu_closure = 0;                      // the friction of the balance's weight term
   double density_ratio = 1;                   // R = phi2/phi
   BalanceSolution balance;                    // augmented Belanger root
   double height_ratio = 0, height_ratio_classic = 0;  // H, H_Belanger

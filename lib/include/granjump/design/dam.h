@@ -16,6 +16,7 @@ namespace granjump {
 // Every field optional: a case file fills it, command-line flags override it.
 struct DesignCase {
   std::optional<std::string> dim, coefficients;
+  std::optional<std::string> closure;  // "measured" or "paper" (default: the set's measured closure if it has one)
   std::optional<double> h, u, phi, slope_deg, d, phi_down, mu_b, mu_eff, mu, k, rho_p, snow_depth, freeboard,
       runup_lambda;
   std::optional<double> rho_bulk;             // bulk density phi rho_p [kg/m^3]: an alternative to rho_p or phi
@@ -46,8 +47,9 @@ struct DesignInput {
   ChainInput chain;
   double slope_deg = 0;
   std::optional<double> mu_b, mu;  // for the studied-range checks
-  bool phi_down_defaulted = false, mu_eff_defaulted = false;
+  bool phi_down_defaulted = false, mu_eff_defaulted = false, k_defaulted = false;
   std::string coefficients;
+  std::string closure;  // "", "measured" or "paper" (DesignCase::closure)
   // When rho_bulk was given: its value and the relation that gave phi or rho_p from it, with the numbers
   // ("rho_p = rho_bulk / phi = 300 / 0.45 = 666.7 kg/m^3"), printed by every report.
   std::optional<double> rho_bulk_kg_m3;
@@ -60,10 +62,20 @@ struct DesignInput {
 // agree to 0.1 % (rho_bulk = phi rho_p), else an InputError naming the three and where each came from.
 DesignInput resolve_design_input(const DesignCase& c);
 
+// The chain's coefficients for a case: the set's law, with its measured closure ([closure] of the file) unless
+// the case asks for the paper's (closure = "paper") or the set has none. InputError when closure = "measured"
+// and the set has none, or when the measured closure is used and the case gives mu_eff or k (inputs of the
+// paper's closure only: the measured one computes both).
+ChainCoefficients chain_coefficients(const DesignInput& in, const ScalingCoefficients& c);
+// One line naming the closure a result used and its measured h2 error, for every report.
+std::string closure_summary(const ChainCoefficients& chain, const ScalingCoefficients& c);
+
 struct DesignResult {
   DesignInput input;
   ScalingCoefficients coefficients;
   ChainOutput out;
+  ChainCoefficients chain;         // the law and the closure used
+  std::string closure;             // closure_summary()
   std::string root_choice;         // why the balance root was chosen, or why none was ("" when F <= 1)
   std::string jump_absent_reason;  // "" when a jump forms; else why not (the dam is sized without it)
   std::vector<std::string> warnings;

@@ -101,6 +101,21 @@ struct MomentumBudget {
   std::string to_json_without_jump(const std::string& source, const std::string& no_jump_reason) const;
 };
 
+// The budget in the closure's own terms (issue 16 item 3; manuals/theory.md sec. 3): the factors by which the
+// measured terms differ from the paper's closure, each 1 there. With m = int rho dz and u the plain depth
+// average of each end (1 = start, 2 = end), q1 = m1 u1 the closure's discharge:
+//   k_in, k_out   int P_xx dz / (g cos(zeta) m h / 2) at each end (k_hydrostatic)
+//   flux_in       int rho u^2 dz / (m1 u1^2)                 (flux_over_closure of the start)
+//   flux_out      int rho u^2 dz * m2 / q1^2 at the end: the downstream flux over the closure's q1^2/m2
+//   holdup        held mass / trapezoid of the ends' m
+//   mu            -base shear / (g cos(zeta) held mass): the friction the closure's weight term needs
+// residual and residual_se relative to the incoming momentum flux. Empty without contact terms.
+struct ClosureTerms {
+  double k_in = 0, k_out = 0, flux_in = 0, flux_out = 0, holdup = 0, mu = 0;
+  double residual = 0, residual_se = 0;
+};
+std::optional<ClosureTerms> closure_terms(const MomentumBudget& b);
+
 // contacts: one ContactSnapshot per snapshot (read_contact_side_files) or nullptr; `missing` says why
 // there are none. InputError for bad options or an empty control volume.
 MomentumBudget momentum_budget(const SnapshotSet& set, const std::vector<ContactSnapshot>* contacts,

@@ -43,6 +43,7 @@ struct SweepSpec {
   std::string source;        // the file it was read from ("" when built in code)
   std::string dim = "3d";
   std::string coefficients;  // empty: the default set
+  std::string closure;       // "measured", "paper" or empty: the set's measured closure if it has one
   std::vector<SpecInput> inputs;  // in the order of design_fields(), then gamma
   bool gamma_calibrated = false;  // gamma = "calibrated": lognormal(median gamma, sigma gamma_log_sd)
   std::vector<SpecCorrelation> correlations;
@@ -119,6 +120,7 @@ class ChainSweepModel : public SweepModel {
   // Rank-correlation matrix over uncertain(); empty when no correlation is given.
   Eigen::MatrixXd rank_correlation() const { return rank_correlation_; }
   const ChainInput& base() const { return base_; }
+  const MeasuredClosure& closure() const { return closure_; }
   // Samples evaluated since the last reset that have a design value, that lie outside the coefficient
   // set's calibrated domain (inside_domain, design/chain.h) and that are near critical (1 < F < F_c).
   // Integer counts summed per block: the same whatever the thread count.
@@ -133,6 +135,7 @@ class ChainSweepModel : public SweepModel {
                                    runup_lambda, gamma };
   ChainInput base_;
   double base_gamma_ = 0, beta_ = 0;
+  MeasuredClosure closure_;  // the set's measured closure, or inactive (the paper's)
   bool mu_eff_follows_mu_b_ = false;
   std::vector<SpecInput> uncertain_;
   std::vector<Slot> slots_;

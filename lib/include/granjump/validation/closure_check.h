@@ -7,8 +7,11 @@
 //                         k = 1, trapezoid hold-up, with the DEM's measured L/h and R = phi*/phi;
 //   classic               classic Belanger H = (sqrt(1 + 8 Fr^2) - 1)/2 (R = 1, lambda = 0, k = 1);
 //   lambda_zero_measured_R  the cubic with lambda = 0 and the measured R;
+//   measured              the coefficient set's measured closure ([closure], core/jump_balance.h MeasuredClosure:
+//                         k, flux factors and hold-up at the case's F, mu_eff from mu_b), measured L/h and R;
 //   size                  the design chain as `size` runs it (design/chain.h): L/h from (4.4) with the
-//                         coefficient set, mu_eff = mu_b, k = 1, phi2 = the measured phi*.
+//                         coefficient set and its default closure (the measured one if it has one, else
+//                         mu_eff = mu_b, k = 1), phi2 = the measured phi*.
 // A closure whose balance has no physical root (or F <= 1 for `size`, Fr <= 1 for classic) "refuses" the case.
 #pragma once
 
@@ -21,11 +24,11 @@
 
 namespace granjump {
 
-enum class Closure { augmented_measured_L = 0, classic = 1, lambda_zero_measured_R = 2, size = 3 };
-inline constexpr int closure_count = 4;
-inline constexpr std::array<Closure, closure_count> all_closures = {Closure::augmented_measured_L, Closure::classic,
-                                                                    Closure::lambda_zero_measured_R, Closure::size};
-const char* to_string(Closure c);  // column / key name: augmented, classic, lambda0, size
+enum class Closure { augmented_measured_L = 0, classic = 1, lambda_zero_measured_R = 2, size = 3, measured = 4 };
+inline constexpr int closure_count = 5;
+inline constexpr std::array<Closure, closure_count> all_closures = {
+    Closure::augmented_measured_L, Closure::classic, Closure::lambda_zero_measured_R, Closure::measured, Closure::size};
+const char* to_string(Closure c);  // column / key name: augmented, classic, lambda0, measured, size
 const char* describe(Closure c);   // one line for reports
 
 enum class H2Status { predicted, refused, not_computable };
@@ -39,8 +42,12 @@ struct H2Prediction {
 };
 
 // h2 of closure c for the measured case r. `coefficients` (the set of r's dimension) is used by Closure::size
-// only. not_computable when an input the closure needs is missing (mu_b, L, phi*; h* for the error alone).
+// and Closure::measured only. not_computable when an input the closure needs is missing (mu_b, L, phi*; h* for the error alone).
 H2Prediction predict_h2(const CaseResult& r, Closure c, const ScalingCoefficients& coefficients);
+
+// h2 of case r by the given measured closure with the case's measured L/h and R (Closure::measured with a closure
+// that is not a set's: leave-one-out calibration). The closure must be active.
+H2Prediction predict_h2_with_closure(const CaseResult& r, const MeasuredClosure& closure);
 
 struct CaseH2 {
   std::string case_name;

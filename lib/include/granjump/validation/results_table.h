@@ -38,6 +38,14 @@ struct CaseResult {
   double phi_star = not_measured;      // depth-averaged volume fraction at the jump end
   double bagnold_r2 = not_measured;    // R^2 of a Bagnold-with-slip fit to u(z) at the jump start
   double wall_time_s = not_measured;   // wall-clock time of the simulation
+  // The measured momentum budget in the closure's terms (measure/budget.h ClosureTerms), NaN without contact
+  // data: residual and its standard error over the incoming momentum flux, k at the start and end, the
+  // momentum-flux factors, held mass over the trapezoid, the friction of the weight term.
+  double budget_residual = not_measured, budget_residual_se = not_measured;
+  double budget_k_in = not_measured, budget_k_out = not_measured;
+  double budget_flux_in = not_measured, budget_flux_out = not_measured;
+  double budget_holdup = not_measured, budget_mu = not_measured;
+  bool has_budget() const;  // every budget_* column present
   std::string fidelity;                // "quick", "paper", ... (empty if unknown)
   std::string engine;                  // "granjump", "yade", "paper-spreadsheet", ...
   std::string notes;
