@@ -12,6 +12,8 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <sstream>
+#include <toml++/toml.h>
 #include <tuple>
 
 #include <Eigen/Dense>
@@ -313,6 +315,11 @@ std::string ClosureCalibration::report() const {
 }
 
 std::string closure_toml(const ClosureCalibration& c, const std::string& name, const std::string& summary) {
+  auto str = [](const std::string& v) {  // quoted and escaped by toml++
+    std::ostringstream o;
+    o << toml::value<std::string>(v);
+    return o.str();
+  };
   auto num = [](double v) { return fmt::format("{:.7g}", v); };
   auto iv = [&](const std::array<double, 2>& a) { return fmt::format("[{}, {}]", num(a[0]), num(a[1])); };
   const MeasuredClosure& m = c.closure;
@@ -323,15 +330,15 @@ std::string closure_toml(const ClosureCalibration& c, const std::string& name, c
                   "# (ln F)^2, F clamped to froude_range; mu_eff = mu_scale min(mu_b, tan zeta) + mu_offset.\n"
                   "# Intervals: percentile bootstrap over cases.\n";
   s += "[closure]\n";
-  s += fmt::format("name = '{}'\nsummary = '{}'\nfamily = '{}'\ncases = {}\nconfidence = {}\n", name, summary,
-                   to_string(c.chosen), r.cases, num(r.confidence));
+  s += fmt::format("name = {}\nsummary = {}\nfamily = {}\ncases = {}\nconfidence = {}\n", str(name), str(summary),
+                   str(to_string(c.chosen)), r.cases, num(r.confidence));
   s += fmt::format("froude_range = [{}, {}]\nmu_scale = {}\nmu_scale_interval = {}\nmu_offset = {}\n"
                    "mu_offset_interval = {}\n",
                    num(m.froude_lo), num(m.froude_hi), num(m.mu_scale), iv(r.mu_scale_interval), num(m.mu_offset),
                    iv(r.mu_offset_interval));
   s += fmt::format("case_names = [{}]\n", [&] {
     std::string l;
-    for (const auto& n : c.case_names) l += fmt::format("{}'{}'", l.empty() ? "" : ", ", n);
+    for (const auto& n : c.case_names) l += fmt::format("{}{}", l.empty() ? "" : ", ", str(n));
     return l;
   }());
   for (int i = 0; i < MeasuredClosure::factor_count; ++i)
@@ -340,9 +347,9 @@ std::string closure_toml(const ClosureCalibration& c, const std::string& name, c
                      closure_factor_name(i), num(m.intercept[i]), num(m.slope_ln_froude[i]),
                      num(m.curvature_ln_froude[i]), iv(r.intercept_interval[i]), iv(r.slope_interval[i]),
                      iv(r.curvature_interval[i]));
-  s += fmt::format("\n[closure.h2_error]\nmethod = '{}'\ncases = {}\nrefused = {}\nmedian_abs = {}\np90_abs = {}\n"
+  s += fmt::format("\n[closure.h2_error]\nmethod = {}\ncases = {}\nrefused = {}\nmedian_abs = {}\np90_abs = {}\n"
                    "max_abs = {}\nmedian_signed = {}\n",
-                   r.h2_error_method, r.h2_cases, r.h2_refused, num(r.h2_median_abs), num(r.h2_p90_abs),
+                   str(r.h2_error_method), r.h2_cases, r.h2_refused, num(r.h2_median_abs), num(r.h2_p90_abs),
                    num(r.h2_max_abs), num(r.h2_median_signed));
   return s;
 }

@@ -196,7 +196,7 @@ TEST(ClosureCalibration, CoefficientFileRoundTripAndSizeUsesIt) {
     std::ofstream out(file);
     out << "name = 'synthetic'\ndim = '2d'\nstatus = 'calibrated'\nalpha = 12.0\nbeta = 1.0\ngamma = 12.0\n"
            "[provenance]\nsummary = 'test set'\n"
-        << closure_toml(cal, "budget-synthetic-2d", "test closure");
+        << closure_toml(cal, "budget-synthetic-2d", "granjump's test closure: \"quoted\" \\ and all");
   }
   const ScalingCoefficients set = load_coefficients(file.string(), Dimension::two_d);
   ASSERT_TRUE(set.closure.active);
@@ -205,6 +205,7 @@ TEST(ClosureCalibration, CoefficientFileRoundTripAndSizeUsesIt) {
     EXPECT_NEAR(set.closure.curvature_ln_froude[i], cal.closure.curvature_ln_froude[i],
                 1e-6 * (1 + std::fabs(cal.closure.curvature_ln_froude[i])));
   EXPECT_EQ(set.closure_record->family, "budget-lnF2");
+  EXPECT_EQ(set.closure_record->summary, "granjump's test closure: \"quoted\" \\ and all");
 
   DesignCase c;
   c.dim = "2d", c.coefficients = file.string();
