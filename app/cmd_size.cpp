@@ -55,6 +55,11 @@ void register_size(CLI::App& app) {
       "--coefficients",
       [opt](const std::string& v) { opt->flags.coefficients = v, opt->flags.origin["coefficients"] = "--coefficients"; },
       "coefficient set name (data/coefficients/NAME-<dim>.toml) or a TOML file");
+  sub->add_option_function<std::string>(
+         "--closure", [opt](const std::string& v) { opt->flags.closure = v, opt->flags.origin["closure"] = "--closure"; },
+         "closure of the jump balance: measured (default when the coefficient set has one: calibrated on the DEM's "
+         "measured momentum budgets) or paper (mu_eff = mu_b, k = 1, trapezoid hold-up)")
+      ->transform(lower_case());
   sub->add_option("--format", opt->format, "text (default), brief or json")
       ->transform(one_of({"text", "brief", "json"}));
   CLI::Option* report =

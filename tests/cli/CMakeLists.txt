@@ -202,7 +202,7 @@ set_tests_properties(cli.manuals_check PROPERTIES TIMEOUT 900)
 # The check itself fails on a drifted manual, naming file, line, the manual's and the binary's numbers.
 set(DRIFT ${CMAKE_CURRENT_SOURCE_DIR}/manuals-check/drift.md)
 add_test(NAME cli.manuals_check_catches_drifted_output COMMAND ${EXPECT} 1
-  "manuals-check/drift.md:6: numbers differ \\(0\\.600 -> 0\\.592\\)"
+  "manuals-check/drift.md:6: numbers differ \\(0\\.600 -> 0\\.470\\)"
   python3 ${CMAKE_CURRENT_SOURCE_DIR}/manuals_check.py ${GJ} --root ${PROJECT_SOURCE_DIR} ${DRIFT})
 add_test(NAME cli.manuals_check_catches_drifted_prose COMMAND ${EXPECT} 1
   "manuals-check/drift.md:10: the prose says 11\\.05, which .* does not print"

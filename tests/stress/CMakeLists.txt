@@ -58,8 +58,8 @@ granjump_error_test(overflow_u_froude 2 "u = 1e\\+155 m/s: the intermediate Fr\\
   size --case ${GJ_EX} --u 1e155)
 granjump_error_test(overflow_u_cubic 2 "u = 1e\\+150 m/s: the intermediate the balance cubic"
   size --case ${GJ_EX} --u 1e150)
-granjump_error_test(overflow_rho_load 2 "rho_p = 1e\\+298 kg/m\\^3: the intermediate .*load"
-  size --case ${GJ_EX} --rho-p 1e298)
+granjump_error_test(overflow_rho_load 2 "rho_p = 1e\\+299 kg/m\\^3: the intermediate .*load"
+  size --case ${GJ_EX} --rho-p 1e299)
 # Coefficient sets and files (exit 2)
 granjump_error_test(coef_unknown_set 2 "--coefficients 'nope': no such coefficient set" size --case ${GJ_EX} --coefficients nope)
 granjump_error_test(coef_gamma_mismatch 2 "coefficients-gamma-mismatch.toml: gamma = 7 but alpha\\*beta = 6"

@@ -243,6 +243,11 @@ std::vector<Section> build_document(const DesignCase& c, const DesignResult& r, 
     std::string src = source_of(c, in, fld.key);
     if (!v && std::string(fld.key) == "mu") src = "not given: the μ ranges of the paper are not checked";
     if (!v && std::string(fld.key) == "mu_b") src = "not given: μ_eff was given directly";
+    if (r.chain.closure.active && std::string(fld.key) == "mu_eff" && in.mu_eff_defaulted)
+      src = "(default) = μ_b, the measured closure's input: its friction over the jump is s min(μ_b, tan ζ) + c "
+            "(calculation)";
+    if (r.chain.closure.active && std::string(fld.key) == "k")
+      src = "(default) 1: of the load's earth pressure only; the balance's k₁, k₂ come from the measured closure";
     inputs.rows.push_back({fmt::format("`{}`", fld.key), fld.meaning, v ? num(*v) : "–",
                            std::string(fld.unit) == "-" ? "–" : fld.unit, src});
   }
@@ -263,7 +268,10 @@ std::vector<Section> build_document(const DesignCase& c, const DesignResult& r, 
   const double fc = near_critical_froude;
   const double fr_balance = nc ? fc * std::sqrt(x.phi) : o.froude_classic;
   const double fr2 = fr_balance * fr_balance, R = o.density_ratio, lam = o.lambda;
-  const double a3 = x.k * R * R, a2 = -lam * R * R, a1 = -(2 * fr2 + x.k + lam) * R, a0 = 2 * fr2;
+  const ClosureFactors& cf = o.closure;
+  const bool measured = r.chain.closure.active;
+  const double a3 = x.k * cf.k_out * R * R, a2 = -lam * R * R, a1 = -(2 * cf.flux_in * fr2 + x.k * cf.k_in + lam) * R,
+               a0 = 2 * cf.flux_out * fr2;
   std::string roots;
   for (int i = 0; i < o.balance.real_root_count; ++i) roots += (i ? ", " : "") + num(o.balance.real_roots[i]);
   Table calc{{"quantity", "formula", "eq.", "numbers put in", "result", "unit"}, {}};
@@ -293,10 +301,32 @@ std::vector<Section> build_document(const DesignCase& c, const DesignResult& r, 
     row("jump length in grains L/d", "(L/h) (h/d)", "(4.3)",
         fmt::format("{} × {} / {}", num(o.length_over_h), num(x.h_m), num(x.d_m)), o.length_over_d, "–");
     row("density ratio R", "φ₂ / φ̄", "theory §3", fmt::format("{} / {}", num(x.phi_down), num(x.phi)), R, "–");
-    row("friction term λ", "(L/h) (tan ζ − μ_eff)", "theory §3",
-        fmt::format("{} × ({} − {})", num(o.length_over_h), num(tz), num(x.mu_eff)), lam, "–");
-    calc.rows.push_back({"augmented Bélanger balance", "k R² H³ − λ R² H² − (2Fr² + k + λ) R H + 2Fr² = 0",
-                         "(B), theory §3",
+    if (measured) {
+      const MeasuredClosure& mc = r.chain.closure;
+      const double Fc = std::fmin(std::fmax(nc ? fc : o.froude, mc.froude_lo), mc.froude_hi);
+      const std::string at = fmt::format("c₀ + c₁ ln F + c₂ ln² F at F = {}{}", num(Fc),
+                                         Fc != (nc ? fc : o.froude) ? " (held at the calibrated range's end)" : "");
+      for (int i = 0; i < MeasuredClosure::factor_count; ++i)
+        row(fmt::format("measured closure: {}", closure_factor_name(i)), at, "theory §3.3",
+            fmt::format("{} {} {} × {} {} {} × {}²", num(mc.intercept[i]), mc.slope_ln_froude[i] < 0 ? "−" : "+",
+                        num(std::fabs(mc.slope_ln_froude[i])), num(std::log(Fc)),
+                        mc.curvature_ln_froude[i] < 0 ? "−" : "+", num(std::fabs(mc.curvature_ln_froude[i])),
+                        num(std::log(Fc))),
+            mc.factor(i, Fc), "–");
+      row("measured closure: μ_eff", "s min(μ_b, tan ζ) + c", "theory §3.3",
+          fmt::format("{} × min({}, {}) {} {}", num(mc.mu_scale), num(x.mu_eff), num(tz), mc.mu_offset < 0 ? "−" : "+",
+                      num(std::fabs(mc.mu_offset))),
+          o.mu_closure, "–");
+      row("friction term λ", "c (L/h) (tan ζ − μ_eff)", "theory §3.3",
+          fmt::format("{} × {} × ({} − {})", num(cf.holdup), num(o.length_over_h), num(tz), num(o.mu_closure)), lam, "–");
+    } else {
+      row("friction term λ", "(L/h) (tan ζ − μ_eff)", "theory §3",
+          fmt::format("{} × ({} − {})", num(o.length_over_h), num(tz), num(x.mu_eff)), lam, "–");
+    }
+    calc.rows.push_back({"augmented Bélanger balance",
+                         measured ? "k₂ R² H³ − λ R² H² − (2 b₁ Fr² + k₁ + λ) R H + 2 b₂ Fr² = 0"
+                                  : "k R² H³ − λ R² H² − (2Fr² + k + λ) R H + 2Fr² = 0",
+                         measured ? "(B), theory §3.3" : "(B), theory §3",
                          fmt::format("{}{} H³ {} H² {} H {} = 0; real roots {}",
                                      nc ? fmt::format("Fr = F_c √φ̄ = {}: ", num(fr_balance)) : "", num(a3),
                                      signed_term(a2), signed_term(a1), signed_term(a0), roots),
@@ -415,6 +445,7 @@ std::vector<Section> build_document(const DesignCase& c, const DesignResult& r, 
              "momentum balance of the control volume from the jump's start to its end through the weight minus the "
              "basal friction of the mass held in the jump (λ), which makes the balance the cubic (B); the density "
              "ratio R = φ₂/φ̄ accounts for the compaction across the jump (`manuals/theory.md` §3)."),
+        para(r.closure),
         table({{"item", "value"},
                {{"coefficient set", fmt::format("`{}` ({}), {}", co.name, to_string(co.dim),
                                                 co.provisional ? "PROVISIONAL (not fitted to simulations)"

@@ -15,6 +15,7 @@
 
 #include "granjump/platform/atomic_file.h"
 #include "granjump/core/errors.h"
+#include "granjump/design/dam.h"
 
 namespace granjump {
 
@@ -251,6 +252,10 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepSettings& settings, cons
     r.warnings.push_back(fmt::format("coefficients '{}' ({}): {}", r.coefficients.name, r.coefficients.source_file,
                                      r.coefficients.correction));
   const ChainSweepModel model(spec, r.coefficients);
+  r.closure = closure_summary(ChainCoefficients{r.coefficients.alpha, r.coefficients.beta, r.coefficients.gamma,
+                                                model.closure()},
+                              r.coefficients);
+  r.closure_measured = model.closure().active;
   r.uncertain = model.uncertain();
   r.threads = sweep_thread_count(settings.sampling);
   r.samples = settings.sampling.samples;
@@ -460,6 +465,7 @@ std::string SweepResult::text_report() const {
   fmt::format_to(out, "  coefficients '{}' ({}, {}): gamma = {:g}, beta = {:g}\n", coefficients.name, spec.dim,
                  coefficients.provisional ? "provisional" : "calibrated on granjump's DEM runs", coefficients.gamma,
                  coefficients.beta);
+  fmt::format_to(out, "  {}\n", closure);
   fmt::format_to(out, "uncertain inputs ({}):\n", uncertain.size());
   for (const auto& in : uncertain) fmt::format_to(out, "  {:<13} [{}] {}\n", in.key, in.unit, in.text);
   for (const auto& c : spec.correlations) fmt::format_to(out, "  rank correlation ({}, {}) = {:g}\n", c.a, c.b, c.rank);
@@ -529,6 +535,7 @@ std::string SweepResult::to_json() const {
   j["seconds"] = {{"sampling", seconds_sampling}, {"statistics", seconds_statistics}, {"sensitivity", seconds_sensitivity}};
   j["coefficients"] = {{"name", coefficients.name}, {"dim", spec.dim}, {"provisional", coefficients.provisional},
                        {"gamma", coefficients.gamma}, {"beta", coefficients.beta}};
+  j["closure"] = {{"measured", closure_measured}, {"summary", closure}};
   json ins = json::array();
   for (const auto& in : uncertain) ins.push_back({{"key", in.key}, {"unit", in.unit}, {"distribution", in.text}});
   j["uncertain_inputs"] = ins;

@@ -87,7 +87,9 @@ TEST(Batch, EveryRowHasItsStatusAndOkRowsEqualSizeDam) {
       "short,3d,1.2\n"
       "\"a, b\",2d,0.2,3,0.5,24,0.04,0.24,,,,,\n";
   BatchSummary s;
-  const auto t = rows_of(run_batch_text(csv, "cases.csv", {}, s));
+  DesignCase base;  // the paper's closure, whose k the "full" row sets
+  base.closure = "paper";
+  const auto t = rows_of(run_batch_text(csv, "cases.csv", base, s));
   ASSERT_EQ(t.size(), 8u);
   for (const auto& r : t) EXPECT_EQ(r.size(), t[0].size());
   EXPECT_EQ(s.rows, 7u);
@@ -115,6 +117,7 @@ TEST(Batch, EveryRowHasItsStatusAndOkRowsEqualSizeDam) {
   for (std::size_t row : {1, 2, 7}) {
     DesignCase c;
     c.dim = cell(t, row, "dim");
+    c.closure = "paper";
     for (const auto& f : design_fields()) {
       const std::string v = cell(t, row, batch_column(f));
       if (!v.empty()) c.*(f.member) = std::stod(v);
@@ -131,6 +134,15 @@ TEST(Batch, EveryRowHasItsStatusAndOkRowsEqualSizeDam) {
       EXPECT_NEAR(std::stod(cell(t, row, columns[k])) / expected[k], 1.0, 1e-12) << row << " " << columns[k];
     EXPECT_EQ(cell(t, row, "governing_criterion"), to_string(r.out.governing));
   }
+  // with the set's measured closure (the default), k is not an input: that row alone is refused
+  BatchSummary m;
+  const auto tm = rows_of(run_batch_text("id,h_m,u_m_s,phi,slope_deg,d_m,mu_b,k\na,1.2,14,0.45,30,0.04,0.35,1.2\n"
+                                         "b,1.2,14,0.45,30,0.04,0.35,\n",
+                                         "cases.csv", {}, m));
+  EXPECT_EQ(m.input_error, 1u);
+  EXPECT_NE(cell(tm, 1, "status").find("k is an input of the paper's closure only"), std::string::npos)
+      << cell(tm, 1, "status");
+  EXPECT_EQ(cell(tm, 2, "status"), "ok");
 }
 
 // --case/flag values apply where the row leaves a key empty; the row wins where it sets one.

@@ -80,6 +80,8 @@ TEST(CalculationReport, DefaultsAreTagged) {
   const std::string md = calculation_report_text(c, r, ReportFormat::markdown, {"granjump size", "now", ""}, "f.svg");
   for (const char* key : {"`rho_p`", "`k`", "`phi_down`", "`mu_eff`", "`coefficients`"})
     EXPECT_NE(md_row(md, key).find("(default)"), std::string::npos) << key << ": " << md_row(md, key);
+  // dem-3d's measured closure takes mu_b and computes the jump's friction from it; the report says so
+  EXPECT_NE(md_row(md, "`mu_eff`").find("measured closure's input"), std::string::npos) << md_row(md, "`mu_eff`");
   EXPECT_NE(md_row(md, "`rho_p`").find("2500"), std::string::npos);
   for (const char* key : {"`h`", "`u`", "`snow_depth`", "`runup_lambda`", "`dim`"})
     EXPECT_EQ(md_row(md, key).find("(default)"), std::string::npos) << key << ": " << md_row(md, key);
@@ -92,16 +94,17 @@ TEST(CalculationReport, DefaultsAreTagged) {
   EXPECT_EQ(md_row(md2, "`rho_p`").find("(default)"), std::string::npos);
 }
 
-// The load's resultant by hand from the example's printed numbers: earth pressure 259.214 kN/m at
-// h2/3 = 2.05856 m, momentum flux 36.1509 kN/m at h2/2 = 3.08784 m, on 0.5 m of snow:
-// (259.214 x 2.05856 + 36.1509 x 3.08784) / 295.365 + 0.5 = 2.6845 m.
+// The load's resultant by hand from the example's printed numbers (`granjump size --case
+// examples/catching-dam.toml --format json`, measured closure of dem-3d): earth pressure 102.434 kN/m at
+// h2/3 = 1.29406 m, momentum flux 57.5077 kN/m at h2/2 = 1.94110 m, on 0.5 m of snow:
+// (102.434 x 1.29406 + 57.5077 x 1.94110) / 159.942 + 0.5 = 2.0267 m.
 TEST(CalculationReport, LoadActsAtTheResultantOfItsDistributions) {
   DesignCase c;
   const DesignResult r = example_result(c);
   const std::string md = calculation_report_text(c, r, ReportFormat::markdown, {"x", "now", ""}, "f.svg");
   const std::string row = md_row(md, "height of the load's resultant above the dam foot");
   ASSERT_FALSE(row.empty());
-  EXPECT_NEAR(std::stod(row.substr(row.find("| ", 2) + 2)), 2.6845, 2e-4) << row;
+  EXPECT_NEAR(std::stod(row.substr(row.find("| ", 2) + 2)), 2.0267, 2e-4) << row;
 }
 
 // The HTML is one file: the figure is inline, nothing is loaded from elsewhere.

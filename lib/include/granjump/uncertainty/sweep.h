@@ -194,6 +194,8 @@ struct SweepResult {
   SweepSpec spec;
   SweepSettings settings;
   ScalingCoefficients coefficients;
+  std::string closure;  // the closure used and its measured h2 error (design/dam.h closure_summary)
+  bool closure_measured = false;  // the set's measured closure (else the paper's)
   std::vector<SpecInput> uncertain;
   // valid: samples with a design value (a required height), with or without a jump; with_jump: those
   // where a standing jump forms.
