@@ -137,7 +137,8 @@ const char* to_string(Closure c) {
 const char* describe(Closure c) {
   switch (c) {
     case Closure::augmented_measured_L:
-      return "augmented Belanger as shipped (mu_eff = mu_b, k = 1, trapezoid hold-up), measured L and phi*/phi";
+      return "the paper's augmented Belanger closure (mu_eff = mu_b, k = 1, trapezoid hold-up; closure = paper), "
+             "measured L and phi*/phi";
     case Closure::classic:
       return "classic Belanger (R = 1, lambda = 0)";
     case Closure::lambda_zero_measured_R:
