@@ -33,7 +33,8 @@
 # Besides the measurement, the tables give each engine's grain flux over the snapshot window (grains leaving the
 # reservoir and beyond the outlet per second, from flux.csv and flux.lammps.txt) and the grains held in the
 # reservoir (snapshot mean), the boundary condition the measured incoming state follows from.
-# Needs: lmp and mpirun (Debian lammps, openmpi-bin), /usr/bin/time, /usr/bin/python3.
+# Needs: lmp and mpirun (Debian lammps, openmpi-bin), /usr/bin/time, /usr/bin/python3 with scipy (Debian
+# python3-scipy; the statistics are tests/peers/seed_stats.py, shared with yade_crosscheck.sh).
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -137,37 +138,11 @@ for c in "${cases[@]}"; do
   done
 done
 
-/usr/bin/python3 - "$out" "${cases[@]}" <<'PY' | tee "$out/table.md"
+PYTHONPATH=$here /usr/bin/python3 - "$out" "${cases[@]}" <<'PY' | tee "$out/table.md"
 # The tables: per seed, then per case the seed means (standard errors, Welch's 95 % interval and t test).
 import csv, glob, json, math, os, re, sys
 out, cases = sys.argv[1], sys.argv[2:]
-# Student's t without scipy (checked against tables: t_0.975 = 12.706, 4.303, 2.228 at 1, 2, 10 dof)
-def betainc(a, b, x):   # regularized incomplete beta I_x(a, b), continued fraction (Numerical Recipes 6.4)
-    if x <= 0: return 0.0
-    if x >= 1: return 1.0
-    if x > (a + 1) / (a + b + 2): return 1 - betainc(b, a, 1 - x)
-    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)) / a
-    c, d, f = 1.0, 1 - (a + b) * x / (a + 1), 0.0
-    d = 1 / (d if abs(d) > 1e-300 else 1e-300); f = d
-    for m in range(1, 300):
-        for num in (m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)), -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))):
-            d = 1 + num * d; d = 1 / (d if abs(d) > 1e-300 else 1e-300)
-            c = 1 + num / c; c = c if abs(c) > 1e-300 else 1e-300
-            f *= c * d
-        if abs(c * d - 1) < 1e-15: break
-    return front * f
-def t_sf2(t, nu):   # two-sided p of Student's t with nu degrees of freedom
-    return betainc(nu / 2, 0.5, nu / (nu + t * t))
-def t_ppf975(nu):   # the 0.975 quantile, by bisection on the two-sided p = 0.05
-    lo, hi = 0.0, 1e4
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if t_sf2(mid, nu) > 0.05 else (lo, mid)
-    return 0.5 * (lo + hi)
-def load(p):
-    try:
-        with open(p) as f: return json.load(f)
-    except (OSError, ValueError): return None
+from seed_stats import load, mse, no_nan, welch
 def rows(p, sep):   # the rows of a CSV (granjump's flux.csv) or whitespace table with a '#' header (LAMMPS's)
     with open(p, newline="") as f:
         lines = [l for l in f if l.strip()]
@@ -253,10 +228,6 @@ for c in cases:
         g, y = row["granjump"]["v"], row["lammps"]["v"]
         print("| %s | %d | LAMMPS vs granjump | " % (c, k) + " | ".join("%+.1f %%" % (100 * (b - a) / a) if a else "n/a"
                                                                for a, b in zip(g, y)) + " | | | |")
-def mse(x):  # mean and standard error of the mean
-    n = len(x)
-    mu = sum(x) / n
-    return mu, (math.sqrt(sum((v - mu) ** 2 for v in x) / (n - 1) / n) if n > 1 else float("nan"))
 summary = {}
 for c in cases:
     rows_c = data.get(c, {})
@@ -278,16 +249,9 @@ for c in cases:
     for j, name in enumerate(names):
         g = [rows_c[k]["granjump"]["v"][j] for k in ys]
         y = [rows_c[k]["lammps"]["v"][j] for k in ys]
-        mg, sg = mse(g)
-        my, sy = mse(y)
-        rel = my / mg - 1
-        rel_se = math.sqrt(sg ** 2 + sy ** 2) / abs(mg)
-        if n > 1 and rel_se > 0:
-            nu = (sg ** 2 + sy ** 2) ** 2 / (sg ** 4 / (n - 1) + sy ** 4 / (n - 1))   # Welch-Satterthwaite
-            half = t_ppf975(nu) * rel_se
-            pw = t_sf2(abs(rel) / rel_se, nu)   # Welch's t test: the same statistic (my - mg)/sqrt(sg^2 + sy^2)
-        else:
-            nu = half = pw = float("nan")
+        w = welch(g, y)
+        mg, sg, my, sy, rel, rel_se = w["mean_g"], w["se_g"], w["mean_y"], w["se_y"], w["rel"], w["rel_se"]
+        nu, half, pw = w["nu"], w["half"], w["p"]
         lo, hi = rel - half, rel + half
         tgt = tgts[j]
         if tgt is None:
@@ -313,10 +277,6 @@ for c in cases:
              "/".join("%.0f" % x for x in walls["lammps"]), "/".join("%.0f" % x for x in cpus["lammps"])))
     summary[c]["wall_s"] = walls
     summary[c]["cpu_s"] = cpus
-def no_nan(v):  # strict JSON: an undefined standard error or p value (one seed) is null
-    if isinstance(v, dict): return {k: no_nan(x) for k, x in v.items()}
-    if isinstance(v, list): return [no_nan(x) for x in v]
-    return None if isinstance(v, float) and v != v else v
 with open(os.path.join(out, "summary.json"), "w") as f:
     json.dump(no_nan(summary), f, indent=1, allow_nan=False)
     f.write("\n")
@@ -333,23 +293,14 @@ with open(os.path.join(out, "per_seed.csv"), "w", newline="") as f:
 PY
 
 [[ -n $export_dir ]] || exit 0
-/usr/bin/python3 - "$out" "$export_dir" "${cases[@]}" <<'PY'
+PYTHONPATH=$here /usr/bin/python3 - "$out" "$export_dir" "${cases[@]}" <<'PY'
 # The committable copy: the tables and per-seed outputs, absolute paths cut to file names.
 import glob, json, os, re, sys
+from seed_stats import copy_relative
 out, dest, cases = sys.argv[1], sys.argv[2], sys.argv[3:]
 FILES = {"granjump": ("measure.json", "simulate.json", "time.txt"),
          "lammps": ("measure.json", "time.txt", "measure_command.txt")}
-PATH = re.compile(r'"(/[^"]*)"')   # a JSON string value that is an absolute path
-def copy(src, dst):   # JSON text kept byte for byte but its absolute paths (the numbers as the engine wrote them)
-    os.makedirs(os.path.dirname(dst), exist_ok=True)
-    with open(src, errors="replace") as f: text = f.read()
-    if src.endswith(".json"):
-        text = PATH.sub(lambda m: '"%s"' % os.path.basename(m.group(1).rstrip("/")), text)
-        json.loads(text)
-    else:
-        text = text.replace(out + "/", "")
-    with open(dst + ".part", "w") as f: f.write(text)
-    os.replace(dst + ".part", dst)
+def copy(src, dst): copy_relative(src, dst, out)
 n = 0
 for name in ("table.md", "per_seed.csv", "summary.json"):
     copy(os.path.join(out, name), os.path.join(dest, name))

@@ -120,15 +120,12 @@ for c in "${cases[@]}"; do
   done
 done
 
-/usr/bin/python3 - "$out" "${cases[@]}" <<'PY' | tee "$out/table.md"
+PYTHONPATH=$here /usr/bin/python3 - "$out" "${cases[@]}" <<'PY' | tee "$out/table.md"
 # The tables: per seed, then per case the seed means (standard errors, Welch's and the paired t test).
 import csv, glob, json, math, os, re, sys
 from scipy import stats
+from seed_stats import load, mse, no_nan
 out, cases = sys.argv[1], sys.argv[2:]
-def load(p):
-    try:
-        with open(p) as f: return json.load(f)
-    except (OSError, ValueError): return None
 def flux_drift(p, start):   # min and max of the smoothed jump position from the first snapshot on [m]
     xs = []
     with open(p, newline="") as f:
@@ -183,10 +180,6 @@ for c in cases:
         g, y = row["granjump"]["v"], row["yade"]["v"]
         print("| %s | %d | YADE vs granjump | " % (c, k) + " | ".join("%+.1f %%" % (100 * (b - a) / a) if a else "n/a"
                                                              for a, b in zip(g, y)) + " | | | |")
-def mse(x):  # mean and standard error of the mean
-    n = len(x)
-    mu = sum(x) / n
-    return mu, (math.sqrt(sum((v - mu) ** 2 for v in x) / (n - 1) / n) if n > 1 else float("nan"))
 summary = {}
 for c in cases:
     rows = data.get(c, {})
@@ -238,10 +231,6 @@ for c in cases:
         summary[c][name] = {"granjump": g, "yade": y, "mean_granjump": mg, "se_granjump": sg, "mean_yade": my,
                             "se_yade": sy, "rel_diff_of_means": rel, "rel_diff_se": rel_se, "p_welch": pw,
                             "paired_rel_diff_mean": mp, "paired_rel_diff_se": sp, "p_paired": pp, "target": tgt}
-def no_nan(v):  # strict JSON: an undefined standard error or p value (one seed) is null
-    if isinstance(v, dict): return {k: no_nan(x) for k, x in v.items()}
-    if isinstance(v, list): return [no_nan(x) for x in v]
-    return None if isinstance(v, float) and v != v else v
 with open(os.path.join(out, "summary.json"), "w") as f:
     json.dump(no_nan(summary), f, indent=1, allow_nan=False)
     f.write("\n")
@@ -258,20 +247,12 @@ with open(os.path.join(out, "per_seed.csv"), "w", newline="") as f:
 PY
 
 [[ -n $export_dir ]] || exit 0
-/usr/bin/python3 - "$out" "$export_dir" "${cases[@]}" <<'PY'
+PYTHONPATH=$here /usr/bin/python3 - "$out" "$export_dir" "${cases[@]}" <<'PY'
 # The committable copy: the tables and per-seed outputs, absolute paths cut to file names.
 import glob, json, os, re, shutil, sys
+from seed_stats import copy_relative as copy
 out, dest, cases = sys.argv[1], sys.argv[2], sys.argv[3:]
 FILES = {"granjump": ("measure.json", "simulate.json", "time.txt"), "yade": ("measure.json", "run.json", "time.txt")}
-PATH = re.compile(r'"(/[^"]*)"')   # a JSON string value that is an absolute path
-def copy(src, dst):   # JSON text kept byte for byte but its absolute paths (the numbers as the engine wrote them)
-    os.makedirs(os.path.dirname(dst), exist_ok=True)
-    with open(src) as f: text = f.read()
-    if src.endswith(".json"):
-        text = PATH.sub(lambda m: '"%s"' % os.path.basename(m.group(1).rstrip("/")), text)
-        json.loads(text)
-    with open(dst + ".part", "w") as f: f.write(text)
-    os.replace(dst + ".part", dst)
 n = 0
 for name in ("table.md", "per_seed.csv", "summary.json"):
     copy(os.path.join(out, name), os.path.join(dest, name))
