@@ -66,6 +66,8 @@ granjump_error_test(coef_gamma_mismatch 2 "coefficients-gamma-mismatch.toml: gam
   size --case ${GJ_EX} --coefficients ${GJ_BAD}/coefficients-gamma-mismatch.toml)
 granjump_error_test(coef_negative 2 "coefficients-negative.toml: key 'alpha' must be a positive finite number"
   size --case ${GJ_EX} --coefficients ${GJ_BAD}/coefficients-negative.toml)
+granjump_error_test(coef_closure_negative 2 "coefficients-closure-negative.toml: \\[closure.factors.k_out\\] falls to k_out = -0.[0-9]+ inside froude_range"
+  size --dim 2d --h 0.2 --u 3 --phi 0.5 --slope-deg 24 --d 0.04 --mu-b 0.24 --coefficients ${GJ_BAD}/coefficients-closure-negative.toml)
 granjump_error_test(coef_syntax 2 "coefficients-syntax.toml:2:" size --case ${GJ_EX} --coefficients ${GJ_BAD}/coefficients-syntax.toml)
 granjump_error_test(coef_wrong_dim 2 "key 'dim' is '2d', but a 3d set was asked for"
   size --case ${GJ_EX} --coefficients ${PROJECT_SOURCE_DIR}/data/coefficients/provisional-2d.toml)

@@ -4,6 +4,7 @@
 #include <gsl/gsl_cdf.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <optional>
@@ -125,6 +126,15 @@ const toml::table& subtable(const toml::table& t, const std::string& key, const 
 // [closure]: the measured closure (manuals/theory.md sec. 3), as `granjump calibrate --closure` writes it.
 void read_closure(const toml::table& t, const fs::path& file, MeasuredClosure& c, ClosureRecord& r) {
   const std::string w = "closure.";
+  static const char* const known[] = {"name",      "summary",           "family",    "cases",
+                                      "confidence", "froude_range",     "mu_scale",  "mu_scale_interval",
+                                      "mu_offset", "mu_offset_interval", "case_names", "factors",
+                                      "h2_error"};
+  for (const auto& [key, node] : t)
+    if (std::find(std::begin(known), std::end(known), key.str()) == std::end(known))
+      throw InputError(fmt::format("{}: unknown key '{}{}'; known: name, summary, family, cases, confidence, "
+                                   "froude_range, mu_scale(_interval), mu_offset(_interval), case_names, factors, "
+                                   "h2_error", file.string(), w, key.str()));
   r.name = required_string(t, "name", file, w + "name");
   r.summary = required_string(t, "summary", file, w + "summary");
   const double cases = detail::toml_number(t, "cases", file, "the number of calibration cases", w + "cases");
@@ -143,6 +153,8 @@ void read_closure(const toml::table& t, const fs::path& file, MeasuredClosure& c
   c.froude_lo = *lo, c.froude_hi = *hi;
   r.family = detail::optional_toml_string(t, "family", file, w + "family").value_or("");
   c.mu_scale = detail::toml_number(t, "mu_scale", file, "a number", w + "mu_scale");
+  if (!(c.mu_scale > 0))
+    throw InputError(fmt::format("{}: key '{}mu_scale' = {}: out of range, expected > 0", file.string(), w, c.mu_scale));
   r.mu_scale_interval = interval(t, "mu_scale_interval", c.mu_scale, file, w);
   c.mu_offset = detail::optional_toml_number(t, "mu_offset", file, w + "mu_offset").value_or(0.0);
   r.mu_offset_interval = t.contains("mu_offset") ? interval(t, "mu_offset_interval", c.mu_offset, file, w)
