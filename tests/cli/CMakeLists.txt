@@ -127,17 +127,17 @@ granjump_cli_test_in(${ELSEWHERE} paths_missing_names_what_was_typed 2 "--case: 
 granjump_cli_test(export_lammps 0 "grains 2000, atom types 1, largest k_n binning error 0\\.00 %"
   export --scene ${EX}/scenes/uniform-chute-2d.toml --engine lammps --out ${CMAKE_CURRENT_BINARY_DIR}/export-uniform)
 granjump_cli_test(export_standing_jump_no_gate 2 "a standing_jump deck needs its outlet gate, exactly one of: --gate-opening M"
-  export --scene ${EX}/scenes/jump-2d-h10.toml --out ${CMAKE_CURRENT_BINARY_DIR}/export-jump)
+  export --scene ${EX}/scenes/jump-2d-h10.toml --out ${CMAKE_CURRENT_BINARY_DIR}/export-jump-export-standing-jump-no-gate)
 granjump_cli_test(export_standing_jump 0 "outlet gate: fixed opening 0\\.2 m. 4445 flux samples. 10 snapshot dumps"
-  export --scene ${EX}/scenes/jump-2d-h10.toml --gate-opening 0.2 --out ${CMAKE_CURRENT_BINARY_DIR}/export-jump)
+  export --scene ${EX}/scenes/jump-2d-h10.toml --gate-opening 0.2 --out ${CMAKE_CURRENT_BINARY_DIR}/export-jump-export-standing-jump)
 granjump_cli_test(export_batch_missing_index 2 "case index '[^']*does-not-exist\\.toml': no such file"
-  export --cases ${EX}/does-not-exist.toml --gate-opening 0.2 --out ${CMAKE_CURRENT_BINARY_DIR}/export-batch-x)
+  export --cases ${EX}/does-not-exist.toml --gate-opening 0.2 --out ${CMAKE_CURRENT_BINARY_DIR}/export-batch-x-export-batch-missing-index)
 granjump_cli_test(export_batch_unknown_case 2 "--case 'no-such-case': not a case of"
   export --cases ${PROJECT_SOURCE_DIR}/data/validation/index.toml --case no-such-case --gate-opening 0.2
-  --out ${CMAKE_CURRENT_BINARY_DIR}/export-batch-x)
+  --out ${CMAKE_CURRENT_BINARY_DIR}/export-batch-x-export-batch-unknown-case)
 granjump_cli_test(export_batch_no_gate 2 "give the outlet gate for every case"
-  export --cases ${PROJECT_SOURCE_DIR}/data/validation/index.toml --out ${CMAKE_CURRENT_BINARY_DIR}/export-batch-x)
-granjump_cli_test(export_bad_engine 2 "--engine: yade not in" export --scene ${EX}/scenes/uniform-chute-2d.toml --engine yade --out ${CMAKE_CURRENT_BINARY_DIR}/export-x)
+  export --cases ${PROJECT_SOURCE_DIR}/data/validation/index.toml --out ${CMAKE_CURRENT_BINARY_DIR}/export-batch-x-export-batch-no-gate)
+granjump_cli_test(export_bad_engine 2 "--engine: yade not in" export --scene ${EX}/scenes/uniform-chute-2d.toml --engine yade --out ${CMAKE_CURRENT_BINARY_DIR}/export-x-export-bad-engine)
 # granjump simulate (DEM): the peer-engine interfaces, input errors, and the quick standing jump end to end.
 set(DEMDATA ${PROJECT_SOURCE_DIR}/tests/unit/dem/data)
 granjump_cli_test(simulate_write_initial 0 "wrote 2000 initial grains"

@@ -163,7 +163,7 @@ granjump_error_test(simulate_steps_negative 2 "--steps: -1: ${GJ_INT} 0 to 10000
 granjump_error_test(simulate_threads_huge 2 "--threads: 100000: ${GJ_INT} 1 to 256" simulate --scene ${GJ_CHUTE} --threads 100000)
 granjump_error_test(validate_threads_zero 2 "--threads: 0: ${GJ_INT} 1 to 256" validate --all --threads 0)
 granjump_error_test(export_snapshots_negative 2 "--snapshots: -3: ${GJ_INT} 0 to 100000"
-  export --scene ${GJ_JUMP} --gate-opening 0.2 --snapshots -3 --out ${CMAKE_CURRENT_BINARY_DIR}/export-x)
+  export --scene ${GJ_JUMP} --gate-opening 0.2 --snapshots -3 --out ${CMAKE_CURRENT_BINARY_DIR}/export-x-snapshots-negative)
 # Item 11: the flag given is the flag named
 granjump_error_test(sensitivity_samples_zero 2 "^granjump: --sensitivity-samples: 0: ${GJ_INT} 2 to 1000000"
   sweep ${GJ_SWEEP} --sensitivity --sensitivity-samples 0)
@@ -177,7 +177,7 @@ granjump_error_test(index_is_directory 2 "--index: '.*bad-input' is a directory"
 granjump_error_test(coefficients_is_directory 2 "--coefficients: '.*bad-input/' is a directory"
   size --case ${GJ_EX} --coefficients ${GJ_BAD}/)
 granjump_error_test(gate_schedule_is_directory 2 "--gate-schedule: '.*bad-input' is a directory"
-  export --scene ${GJ_JUMP} --gate-schedule ${GJ_BAD} --out ${CMAKE_CURRENT_BINARY_DIR}/export-x)
+  export --scene ${GJ_JUMP} --gate-schedule ${GJ_BAD} --out ${CMAKE_CURRENT_BINARY_DIR}/export-x-gate-schedule-is-directory)
 granjump_error_test(snapshots_is_file 2 "--snapshots .*catching-dam.toml: is a file, expected a snapshot directory"
   measure --snapshots ${GJ_EX})
 add_test(NAME stress.unreadable_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/unreadable_input.sh $<TARGET_FILE:granjump_cli>)
