@@ -17,7 +17,14 @@ for c in "${cases[@]}"; do
   python3 - "$scene" "$run/$c.toml" "$n" <<'PY'
 import re, sys
 s = open(sys.argv[1]).read()
-s = re.sub(r'^snapshots\s*=.*$', f'snapshots = {sys.argv[3]}', s, flags=re.M)
+n = int(sys.argv[3])
+s = re.sub(r'^snapshots\s*=.*$', f'snapshots = {n}', s, flags=re.M)
+# the snapshots are taken inside [steady] max_time_s: give the longer window its time
+m = re.search(r'^max_time_s\s*=\s*([0-9.eE+-]+)', s, flags=re.M)
+iv = re.search(r'^snapshot_interval_s\s*=\s*([0-9.eE+-]+)', s, flags=re.M)
+extra = max(0, n - 10) * (float(iv.group(1)) if iv else 0.3)
+if m:
+    s = s[:m.start(1)] + repr(float(m.group(1)) + extra) + s[m.end(1):]
 open(sys.argv[2], 'w').write(s)
 PY
   rm -rf "$run/$c"
