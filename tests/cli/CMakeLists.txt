@@ -17,6 +17,17 @@ granjump_cli_test(size_json_keys 0 "\"required_height_m\": 7\\.71"
   size --case ${EX}/catching-dam.toml --format json ${REF3})
 granjump_cli_test(size_json_default_calibrated 0 "\"status\": \"calibrated\""
   size --case ${EX}/catching-dam.toml --format json)
+# The closure (issue 16 item 3): dem's measured closure by default, named with its error; the paper's on request
+# gives the h2 the paper's closure gave before (6.176 m, printed as 6.18 m by manuals/user-guide.md before); mu_eff is
+# then an input, and refused with the measured one.
+granjump_cli_test(size_json_measured_closure 0 "\"name\": \"budget-dem-2d\""
+  size --case ${EX}/catching-dam.toml --format json)
+granjump_cli_test(size_closure_paper 0 "height behind the jump h2 +6\\.176 m"
+  size --case ${EX}/catching-dam.toml --closure paper)
+granjump_cli_test(size_mu_eff_with_measured_closure 2 "mu_eff is an input of the paper's closure only"
+  size --case ${EX}/catching-dam.toml --mu-eff 0.3)
+granjump_cli_test(size_bad_closure 2 "closure \\(--closure\\) = 'budget': expected 'measured'"
+  size --case ${EX}/catching-dam.toml --closure budget)
 granjump_cli_test(size_flags_only 0 "height behind the jump h2 +0\\.9789 m"
   size --dim 2d --h 0.2 --u 3 --phi 0.5 --slope-deg 24 --d 0.04 --mu-b 0.24 --coefficients ${PROJECT_SOURCE_DIR}/tests/cli/reference-2d.toml)
 granjump_cli_test(size_lab_chute_2d 0 "L/h = 15\\.998\\), height behind the jump h2 = 0\\.979 m"
