@@ -106,9 +106,8 @@ void register_calibrate(CLI::App& app) {
     const std::string closure_dim = opt->closure_dim.empty() ? opt->dim : opt->closure_dim;
     if (opt->closure) {
       if (!opt->closure_data.empty()) require_readable_file(closure_data, "--closure-data");
-      ClosureCalibrationOptions co;
+      ClosureCalibrationOptions co = o;  // the same bootstrap, seed and confidence
       co.dim = closure_dim == "2d" ? Dimension::two_d : Dimension::three_d;
-      co.bootstrap_resamples = opt->bootstrap, co.seed = opt->seed, co.confidence = opt->confidence;
       cc = calibrate_closure(opt->closure_data.empty() ? rows : read_results_csv(closure_data), co);
       if (co.dim != o.dim) score_on_other_dimension(*cc, rows, o.dim, opt->data);
       fmt::print("\n{}", cc->report());

@@ -144,10 +144,7 @@ void register_measure(CLI::App& app) {
     if (opt->budget || explicit_volume) {
       const double x1 = explicit_volume ? opt->budget_between[0] : measured->start_m;
       const double x2 = explicit_volume ? opt->budget_between[1] : measured->end_m;
-      std::string why;
-      const auto contacts = measure::read_contact_side_files(set, why);
-      measure::MomentumBudget b =
-          measure::momentum_budget(set, contacts ? &*contacts : nullptr, why, measure::budget_options(set, m, x1, x2));
+      measure::MomentumBudget b = measure::momentum_budget(set, m, x1, x2);
       if (!measured) {  // --budget-between on snapshots without a jump: the budget is the answer
         fmt::print(stderr, "measure: no jump ({}): the momentum budget alone\n", no_jump);
         if (opt->format == "json")

@@ -266,12 +266,11 @@ std::vector<Section> build_document(const DesignCase& c, const DesignResult& r, 
   // Near F = 1 (1 < F < F_c, manuals/theory.md "Near F = 1") the law and the balance are taken at F_c.
   const bool nc = o.near_critical;
   const double fc = near_critical_froude;
-  const double fr_balance = nc ? fc * std::sqrt(x.phi) : o.froude_classic;
-  const double fr2 = fr_balance * fr_balance, R = o.density_ratio, lam = o.lambda;
+  const BalanceInput bal = balance_input(x, o);
+  const double fr_balance = std::sqrt(bal.froude_sq), R = o.density_ratio, lam = o.lambda;
   const ClosureFactors& cf = o.closure;
   const bool measured = r.chain.closure.active;
-  const double a3 = x.k * cf.k_out * R * R, a2 = -lam * R * R, a1 = -(2 * cf.flux_in * fr2 + x.k * cf.k_in + lam) * R,
-               a0 = 2 * cf.flux_out * fr2;
+  const auto [a0, a1, a2, a3] = belanger_cubic_coefficients(bal);
   std::string roots;
   for (int i = 0; i < o.balance.real_root_count; ++i) roots += (i ? ", " : "") + num(o.balance.real_roots[i]);
   Table calc{{"quantity", "formula", "eq.", "numbers put in", "result", "unit"}, {}};

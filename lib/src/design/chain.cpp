@@ -153,6 +153,12 @@ ChainStatus finish(const ChainInput& in, double cos_z, ChainStatus status, Chain
 
 }  // namespace
 
+BalanceInput balance_input(const ChainInput& in, const ChainOutput& out) noexcept {
+  const double fr = out.near_critical ? near_critical_froude * std::sqrt(in.phi) : out.froude_classic;
+  return {fr * fr, out.density_ratio, out.lambda, in.k, out.closure.k_in, out.closure.k_out, out.closure.flux_in,
+          out.closure.flux_out};
+}
+
 bool inside_domain(const CoefficientDomain& d, const ChainInput& in, const ChainOutput& out, double mu_b) noexcept {
   return d.froude.contains(out.froude) && d.h_over_d.contains(in.h_m / in.d_m) && d.phi.contains(in.phi) &&
          d.zeta_deg.contains(in.slope_rad * (180.0 / pi)) && d.mu_b.contains(mu_b) &&
@@ -195,9 +201,7 @@ ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, Cha
   out.mu_closure = c.closure.mu_eff(in.mu_eff, trig.tan_z);
   out.lambda = out.closure.holdup * out.length_over_h * (trig.tan_z - out.mu_closure);
   // Near-critical: the balance at F_c (Fr_c = F_c sqrt(phi), eq. 2.1-2.2), then H interpolated below.
-  const double fr_balance = out.near_critical ? near_critical_froude * std::sqrt(in.phi) : out.froude_classic;
-  const BalanceInput bal{fr_balance * fr_balance, out.density_ratio, out.lambda,         in.k,
-                         out.closure.k_in,          out.closure.k_out,     out.closure.flux_in, out.closure.flux_out};
+  const BalanceInput bal = balance_input(in, out);
   if (!balance_representable(bal)) {
     out.unrepresentable = std::isfinite(bal.froude_sq) ? "the balance cubic (Fr^2, lambda = (L/h)(tan zeta - mu_eff))"
                                                        : "Fr^2 = u^2/(g h cos zeta)";

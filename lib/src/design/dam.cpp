@@ -293,20 +293,24 @@ ChainCoefficients chain_coefficients(const DesignInput& in, const ScalingCoeffic
   return chain;
 }
 
-std::string closure_summary(const ChainCoefficients& chain, const ScalingCoefficients& c) {
+std::string closure_description(const ChainCoefficients& chain, const ScalingCoefficients& c) {
   if (!chain.closure.active || !c.closure_record)
-    return c.closure_record ? fmt::format("closure: paper's (mu_eff = mu_b unless given, k = 1, trapezoid hold-up), "
+    return c.closure_record ? fmt::format("paper's (mu_eff = mu_b unless given, k = 1, trapezoid hold-up), "
                                           "asked for; the set's measured closure '{}' has h2 error median {:.1f} %, "
                                           "p90 {:.1f} % (leave-one-out, {} cases)",
                                           c.closure_record->name, 100 * c.closure_record->h2_median_abs,
                                           100 * c.closure_record->h2_p90_abs, c.closure_record->h2_cases)
-                            : "closure: paper's (mu_eff = mu_b unless given, k = 1, trapezoid hold-up); its h2 error "
+                            : "paper's (mu_eff = mu_b unless given, k = 1, trapezoid hold-up); its h2 error "
                               "is not measured for this coefficient set";
   const ClosureRecord& r = *c.closure_record;
-  return fmt::format("closure: '{}' (measured momentum budgets, {} cases, F {:g}-{:g}): h2 error median {:.1f} %, "
+  return fmt::format("'{}' (measured momentum budgets, {} cases, F {:g}-{:g}): h2 error median {:.1f} %, "
                      "p90 {:.1f} %, max {:.1f} %, {} of {} refused ({})",
                      r.name, r.cases, chain.closure.froude_lo, chain.closure.froude_hi, 100 * r.h2_median_abs,
                      100 * r.h2_p90_abs, 100 * r.h2_max_abs, r.h2_refused, r.h2_cases, r.h2_error_method);
+}
+
+std::string closure_summary(const ChainCoefficients& chain, const ScalingCoefficients& c) {
+  return "closure: " + closure_description(chain, c);
 }
 
 DesignResult size_dam(const DesignInput& input, const ScalingCoefficients& coefficients) {
@@ -330,9 +334,7 @@ DesignResult size_dam(const DesignInput& input, const ScalingCoefficients& coeff
                     key, value, f.unit, o.unrepresentable ? o.unrepresentable : "an intermediate value",
                     representable_limit, x.h_m, x.u_m_s, x.d_m, x.rho_p_kg_m3));
   }
-  const double fr_balance = o.near_critical ? near_critical_froude * std::sqrt(x.phi) : o.froude_classic;
-  const BalanceInput bal{fr_balance * fr_balance, o.density_ratio, o.lambda,          x.k,
-                         o.closure.k_in,            o.closure.k_out,   o.closure.flux_in, o.closure.flux_out};
+  const BalanceInput bal = balance_input(x, o);
   if (status == ChainStatus::subcritical)
     r.jump_absent_reason = fmt::format(
         "no standing jump: incoming flow is subcritical, F = {:.6g} <= 1 "

@@ -124,7 +124,7 @@ std::string DesignResult::full_report() const {
       has_jump() ? "" : "; of the incoming flow");
   s += fmt::format("Coefficients: {}\n  {}\n  from {}\n", coefficient_line(coefficients), coefficients.provenance,
                    coefficients.source_file);
-  s += fmt::format("Closure of the balance (h2, the dam height): {}\n", closure.substr(closure.find(": ") + 2));
+  s += fmt::format("Closure of the balance (h2, the dam height): {}\n", closure_description(chain, coefficients));
   if (!warnings.empty()) s += "\nWarnings\n";
   for (const auto& w : warnings) s += fmt::format("  - {}\n", w);
   return s;

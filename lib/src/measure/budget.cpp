@@ -393,6 +393,12 @@ std::string MomentumBudget::text_report() const {
   return s;
 }
 
+MomentumBudget momentum_budget(const SnapshotSet& set, const MeasureOptions& m, double x1, double x2) {
+  std::string why;
+  const auto contacts = read_contact_side_files(set, why);
+  return momentum_budget(set, contacts ? &*contacts : nullptr, why, budget_options(set, m, x1, x2));
+}
+
 std::optional<ClosureTerms> closure_terms(const MomentumBudget& b) {
   if (!b.contacts || !b.start.k_hydrostatic || !b.end.k_hydrostatic || !b.base_shear || !b.residual ||
       !b.residual_standard_error)

@@ -105,8 +105,6 @@ ClosureVariantScore score(const std::vector<CaseResult>& rows, ClosureFamily fam
     s.errors.push_back(p.status == H2Status::predicted ? p.error : not_measured);
   }
   s.loo = summarize_h2_errors(s.errors, refused);
-  for (double e : s.errors)
-    if (std::isfinite(e)) s.max_abs = std::isfinite(s.max_abs) ? std::fmax(s.max_abs, std::fabs(e)) : std::fabs(e);
   return s;
 }
 
@@ -145,10 +143,7 @@ const char* describe(ClosureFamily f) {
 }
 
 ClosureCalibration calibrate_closure(const std::vector<CaseResult>& all, const ClosureCalibrationOptions& o) {
-  if (!(o.confidence > 0.5 && o.confidence < 1))
-    throw InputError(fmt::format("--confidence = {}: out of range, expected 0.5 < level < 1", o.confidence));
-  if (o.bootstrap_resamples < 0 || o.bootstrap_resamples > 1000000)
-    throw InputError(fmt::format("--bootstrap = {}: out of range, expected 0 .. 1000000", o.bootstrap_resamples));
+  if (const std::string why = o.validate(); !why.empty()) throw InputError(why);
   ClosureCalibration cal;
   cal.options = o;
   std::vector<CaseResult> rows;
@@ -207,7 +202,7 @@ ClosureCalibration calibrate_closure(const std::vector<CaseResult>& all, const C
   rec.family = to_string(cal.chosen);
   rec.h2_cases = best->loo.cases, rec.h2_refused = best->loo.refused;
   rec.h2_median_abs = best->loo.median_abs, rec.h2_p90_abs = best->loo.p90_abs;
-  rec.h2_max_abs = best->max_abs, rec.h2_median_signed = best->loo.median_signed;
+  rec.h2_max_abs = best->loo.max_abs, rec.h2_median_signed = best->loo.median_signed;
   // Percentile bootstrap over cases.
   constexpr int k = MeasuredClosure::factor_count;
   std::vector<std::vector<double>> icpt(k), slope(k), curv(k);
@@ -248,7 +243,6 @@ void score_on_other_dimension(ClosureCalibration& c, const std::vector<CaseResul
                               const std::string& source) {
   std::vector<double> errors;
   std::size_t refused = 0, cases = 0;
-  double max_abs = not_measured;
   for (const auto& r : rows) {
     if (r.dim != dim || !std::isfinite(r.h_star_m) || !std::isfinite(r.phi_star) || !std::isfinite(r.mu_b)) continue;
     ++cases;
@@ -258,7 +252,6 @@ void score_on_other_dimension(ClosureCalibration& c, const std::vector<CaseResul
       continue;
     }
     errors.push_back(p.error);
-    max_abs = std::isfinite(max_abs) ? std::fmax(max_abs, std::fabs(p.error)) : std::fabs(p.error);
   }
   if (cases == 0)
     throw InputError(fmt::format("{}: no {} row with h*, phi* and mu_b to measure the closure's h2 error on", source,
@@ -269,7 +262,7 @@ void score_on_other_dimension(ClosureCalibration& c, const std::vector<CaseResul
                                     "the calibration), their measured L and phi*",
                                     c.case_names.size(), to_string(c.options.dim), cases, to_string(dim), source);
   rec.h2_cases = s.cases, rec.h2_refused = s.refused;
-  rec.h2_median_abs = s.median_abs, rec.h2_p90_abs = s.p90_abs, rec.h2_max_abs = max_abs;
+  rec.h2_median_abs = s.median_abs, rec.h2_p90_abs = s.p90_abs, rec.h2_max_abs = s.max_abs;
   rec.h2_median_signed = s.median_signed;
 }
 
@@ -286,7 +279,7 @@ std::string ClosureCalibration::report() const {
                    "max|e|", "signed median", "refused");
   for (const auto& v : variants)
     s += fmt::format("  {:<16} {:>6} {:>10} {:>8} {:>8} {:>14} {:>8}{}\n", to_string(v.family), v.loo.cases,
-                     pct(v.loo.median_abs), pct(v.loo.p90_abs), pct(v.max_abs), pct(v.loo.median_signed, true),
+                     pct(v.loo.median_abs), pct(v.loo.p90_abs), pct(v.loo.max_abs), pct(v.loo.median_signed, true),
                      v.loo.refused, v.family == chosen ? "  <- written" : "");
   for (const auto& v : variants) s += fmt::format("  {:<16} {}\n", to_string(v.family), describe(v.family));
   s += fmt::format("\n{} closure on all cases (F clamped to [{:.4g}, {:.4g}]; {:.0f} % bootstrap intervals):\n",

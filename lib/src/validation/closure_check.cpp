@@ -98,12 +98,7 @@ H2Prediction predict_unscored(const CaseResult& r, Closure c, const ScalingCoeff
         case ChainStatus::no_balance_root:
         case ChainStatus::no_subcritical_root:
           return refused(fmt::format("L/h = {:.4g} from (4.4): {}", out.length_over_h,
-                                     explain_root_choice(BalanceInput{out.froude_classic * out.froude_classic,
-                                                                      out.density_ratio, out.lambda, 1.0,
-                                                                      out.closure.k_in, out.closure.k_out,
-                                                                      out.closure.flux_in,
-                                                                      out.closure.flux_out},
-                                                         out.balance)));
+                                     explain_root_choice(balance_input(in, out), out.balance)));
       }
       break;
     }
@@ -203,6 +198,7 @@ H2Summary summarize_h2_errors(const std::vector<double>& errors, std::size_t ref
   s.median_signed = gsl_stats_median_from_sorted_data(e.data(), 1, e.size());
   s.median_abs = gsl_stats_median_from_sorted_data(a.data(), 1, a.size());
   s.p90_abs = gsl_stats_quantile_from_sorted_data(a.data(), 1, a.size(), 0.9);
+  s.max_abs = a.back();
   return s;
 }
 

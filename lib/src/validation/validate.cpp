@@ -234,11 +234,9 @@ std::vector<ValidationCase> chosen_cases(const ValidateOptions& o, const fs::pat
 // The jump's momentum budget between its measured start and end (measure/budget.h), when the snapshots carry
 // contact side files: attached to m (measure.json) and, in the closure's terms, to the row. False without them.
 bool add_budget(const measure::SnapshotSet& set, measure::MeasureResult& m, CaseResult& r) {
-  std::string why;
-  const auto contacts = measure::read_contact_side_files(set, why);
-  if (!contacts) return false;
-  m.budget = measure::momentum_budget(set, &*contacts, why,
-                                      measure::budget_options(set, measure::MeasureOptions{}, m.start_m, m.end_m));
+  measure::MomentumBudget b = measure::momentum_budget(set, measure::MeasureOptions{}, m.start_m, m.end_m);
+  if (!b.contacts) return false;  // a snapshot without its contact file: no budget recorded
+  m.budget = std::move(b);
   const auto t = measure::closure_terms(*m.budget);
   if (!t) return false;
   r.budget_residual = t->residual, r.budget_residual_se = t->residual_se;

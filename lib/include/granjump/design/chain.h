@@ -129,6 +129,11 @@ enum class BalanceRoots { all, physical };
 // jump's mu_eff stands for it when mu_b is not given) and, with a jump, L/h. Ranges not recorded pass.
 bool inside_domain(const CoefficientDomain& domain, const ChainInput& in, const ChainOutput& out, double mu_b) noexcept;
 
+// The balance the chain solves for `out` (its froude, near_critical, density_ratio, lambda and closure set):
+// Fr² at the balance's F (F_c √φ in the near-critical band, eq. 2.1-2.2), R, λ, the input's k and the closure's
+// factors. For reports that show or explain that balance.
+BalanceInput balance_input(const ChainInput& in, const ChainOutput& out) noexcept;
+
 // Evaluates the chain; inputs are assumed validated: by resolve_design_input (design/dam.h) for `size`, by the
 // per-sample check of lib/src/uncertainty/chain_model.cpp for the sweep.
 ChainStatus evaluate_chain(const ChainInput& in, const ChainCoefficients& c, ChainOutput& out,

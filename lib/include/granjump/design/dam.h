@@ -67,8 +67,10 @@ DesignInput resolve_design_input(const DesignCase& c);
 // and the set has none, or when the measured closure is used and the case gives mu_eff or k (inputs of the
 // paper's closure only: the measured one computes both).
 ChainCoefficients chain_coefficients(const DesignInput& in, const ScalingCoefficients& c);
-// One line naming the closure a result used and its measured h2 error, for every report.
+// One line naming the closure a result used and its measured h2 error, for every report: "closure: " and
+// closure_description (which reports that head their own line use alone).
 std::string closure_summary(const ChainCoefficients& chain, const ScalingCoefficients& c);
+std::string closure_description(const ChainCoefficients& chain, const ScalingCoefficients& c);
 
 struct DesignResult {
   DesignInput input;

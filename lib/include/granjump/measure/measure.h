@@ -131,6 +131,9 @@ MeasureResult measure_jump(const SnapshotSet& snapshots, const MeasureOptions& o
 // The budget's settings for the control volume [x1, x2] from the same scene parameters and defaults as
 // measure_jump (slope, d, rho_p, width, phi_lim, kernel support and spacing). InputError if missing.
 BudgetOptions budget_options(const SnapshotSet& snapshots, const MeasureOptions& options, double x1_m, double x2_m);
+// The momentum budget of [x1, x2] with those settings, the contact terms from the snapshots' contact side files when
+// they have them (read_contact_side_files; otherwise the budget says why they are missing).
+MomentumBudget momentum_budget(const SnapshotSet& snapshots, const MeasureOptions& options, double x1_m, double x2_m);
 
 // Coarse-grained u(z), phi(z) at x (between node columns: linear) up to the free surface h(x) of
 // the filtered profile, with the Bagnold-with-slip fit.

@@ -8,24 +8,20 @@
 // predicted by the closure fitted on the other cases, with its measured L/h and R = phi*/phi.
 #pragma once
 
-#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "granjump/core/coefficients.h"
 #include "granjump/core/jump_balance.h"
+#include "granjump/validation/calibration.h"
 #include "granjump/validation/closure_check.h"
 #include "granjump/validation/results_table.h"
 
 namespace granjump {
 
-struct ClosureCalibrationOptions {
-  Dimension dim = Dimension::two_d;
-  int bootstrap_resamples = 2000;
-  std::uint64_t seed = 20230757;
-  double confidence = 0.95;
-  std::size_t minimum_rows = 5;
-};
+// The law's calibration options (dim, bootstrap resamples and seed, confidence, minimum rows; the objective is
+// not used: each factor is a linear least-squares fit) with their ranges, checked by the same validate().
+using ClosureCalibrationOptions = CalibrationOptions;
 
 // The closure families compared: the paper's closures need no fit; the measured ones are fitted on the
 // budget columns.
@@ -36,7 +32,6 @@ const char* describe(ClosureFamily f);
 struct ClosureVariantScore {
   ClosureFamily family = ClosureFamily::paper;
   H2Summary loo;               // leave-one-out (no fit for the paper families: plain errors)
-  double max_abs = not_measured;
   std::vector<double> errors;  // per case, in case order; NaN where refused
 };
 

@@ -66,6 +66,7 @@ struct H2Summary {
   std::size_t refused = 0;
   double median_abs = not_measured;     // median |error| (GSL: mean of the two middle values for even n)
   double p90_abs = not_measured;        // 90 % quantile of |error|, linear between order statistics (GSL)
+  double max_abs = not_measured;        // largest |error|
   double median_signed = not_measured;  // median error
 };
 H2Summary summarize_h2_errors(const std::vector<double>& errors, std::size_t refused);
