@@ -24,6 +24,9 @@ granjump_cli_test(size_json_measured_closure 0 "\"name\": \"budget-dem-2d\""
   size --case ${EX}/catching-dam.toml --format json)
 granjump_cli_test(size_closure_paper 0 "height behind the jump h2 +6\\.176 m"
   size --case ${EX}/catching-dam.toml --closure paper)
+# ... and it says how the unused measured closure's error was measured (dem-3d's on 3-D cases it was not fitted on)
+granjump_cli_test(size_closure_paper_names_error_method 0 "has h2 error median 9\\.6 %, p90 12\\.0 % \\(calibrated on 42 2d cases, applied to the 6 3d"
+  size --case ${EX}/catching-dam.toml --closure paper --format brief)
 granjump_cli_test(size_mu_eff_with_measured_closure 2 "mu_eff is an input of the paper's closure only"
   size --case ${EX}/catching-dam.toml --mu-eff 0.3)
 granjump_cli_test(size_bad_closure 2 "closure \\(--closure\\) = 'budget': expected 'measured'"

@@ -297,9 +297,9 @@ std::string closure_description(const ChainCoefficients& chain, const ScalingCoe
   if (!chain.closure.active || !c.closure_record)
     return c.closure_record ? fmt::format("paper's (mu_eff = mu_b unless given, k = 1, trapezoid hold-up), "
                                           "asked for; the set's measured closure '{}' has h2 error median {:.1f} %, "
-                                          "p90 {:.1f} % (leave-one-out, {} cases)",
+                                          "p90 {:.1f} % ({})",
                                           c.closure_record->name, 100 * c.closure_record->h2_median_abs,
-                                          100 * c.closure_record->h2_p90_abs, c.closure_record->h2_cases)
+                                          100 * c.closure_record->h2_p90_abs, c.closure_record->h2_error_method)
                             : "paper's (mu_eff = mu_b unless given, k = 1, trapezoid hold-up); its h2 error "
                               "is not measured for this coefficient set";
   const ClosureRecord& r = *c.closure_record;
