@@ -5,7 +5,8 @@
 # each must leave:
 #   - snapshot files that are complete, i.e. byte-identical to the reference's file of the same name;
 #   - no snapshots.toml (the manifest is written last: its absence marks the directory incomplete), unless
-#     the run had finished, in which case the directory equals the reference;
+#     every snapshot was in place, in which case the directory equals the reference: a kill that lands after
+#     the manifest (the run is then only closing its other outputs) leaves a complete directory;
 #   - nothing else but "<file>.tmp.<pid>" temporaries, which no reader takes for a snapshot;
 # and `granjump measure --snapshots` must refuse an incomplete directory (exit 2, one line naming it).
 set -u
@@ -41,7 +42,7 @@ for sig in TERM KILL; do
     rc=$?
     n=$((n + 1))
     snaps="$out/snaps"
-    k=0
+    k=0 manifest=0
     for f in "$snaps"/* ; do
       [[ -e $f ]] || continue
       b=$(basename "$f")
@@ -50,7 +51,7 @@ for sig in TERM KILL; do
           cmp -s "$f" "$dir/reference/snaps/$b" || { echo "FAIL: SIG$sig at $frac left $b differing from the reference"; exit 1; }
           k=$((k + 1)) ;;
         snapshots.toml)
-          [[ $rc == 0 ]] || { echo "FAIL: SIG$sig at $frac (exit $rc) left a snapshots.toml"; exit 1; }
+          manifest=1
           cmp -s "$f" "$dir/reference/snaps/$b" || { echo "FAIL: snapshots.toml differs from the reference"; exit 1; } ;;
         *.tmp.*) tmp=$((tmp + 1)) ;;
         contacts)  # each snapshot's contact side file, written (atomically) before its grain CSV
@@ -73,8 +74,10 @@ for sig in TERM KILL; do
       [[ -e $snaps/contacts/$(basename "$f") ]] ||
         { echo "FAIL: SIG$sig at $frac left $(basename "$f") without its contact file"; exit 1; }
     done
-    if [[ $rc == 0 ]]; then
-      [[ $k == "$nref" ]] || { echo "FAIL: a finished run left $k of $nref snapshots"; exit 1; }
+    if [[ $rc == 0 || $manifest == 1 ]]; then
+      [[ $k == "$nref" ]] ||
+        { echo "FAIL: SIG$sig at $frac (exit $rc) left a snapshots.toml with $k of $nref snapshots"; exit 1; }
+      [[ $manifest == 1 ]] || { echo "FAIL: a finished run left no snapshots.toml"; exit 1; }
       complete=$((complete + 1))
     elif [[ $k == 0 ]]; then
       none=$((none + 1))
