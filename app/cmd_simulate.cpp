@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "granjump/platform/atomic_file.h"
 #include "granjump/core/errors.h"
+#include "granjump/platform/input_path.h"
 #include "granjump/platform/interrupt.h"
 #include "granjump/dem/grains.h"
 #include "granjump/dem/scene.h"
@@ -100,6 +101,7 @@ void register_simulate(CLI::App& app) {
     if (opt->steps >= 0) run.steps = opt->steps;
     if (opt->threads > 0) run.threads = opt->threads;
     run.check = opt->check;
+    run.cache_dir = cache_directory();
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     if ((tty || opt->progress) && !opt->no_progress) run.progress = print_progress;
     install_stop_signal_handlers();  // SIGINT/SIGTERM: stop at a safe point, say what was kept (exit 128 + signal)

@@ -168,6 +168,13 @@ granjump_cli_test(simulate_bad_fidelity 2 "'scene.fidelity' = 'ultra'"
 granjump_cli_test(simulate_jump_quick 0 "verdict: steady"
   simulate --scene ${EX}/scenes/jump-2d-h10.toml --fidelity quick --threads 1
   --snapshots ${CMAKE_CURRENT_BINARY_DIR}/dem-jump-quick --flux-csv ${CMAKE_CURRENT_BINARY_DIR}/dem-jump-quick.csv)
+# the inflow boundary (manuals/dem.md "Inflow boundary"): a developed flow fed at x = 0 holds a steady jump; the
+# entered flux is the target to the digits printed
+granjump_cli_test(simulate_inflow 0 "inflow: 26\\.95 kg/s entered over [0-9.]+ s against the target 26\\.95 kg/s"
+  simulate --scene ${EX}/scenes/inflow-2d.toml --threads 1
+  --snapshots ${CMAKE_CURRENT_BINARY_DIR}/dem-inflow --flux-csv ${CMAKE_CURRENT_BINARY_DIR}/dem-inflow.csv)
+set_tests_properties(cli.simulate_inflow PROPERTIES
+  ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data;GRANJUMP_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 
 # Validation and calibration (manuals/validation.md). synthetic-2d.csv: 30 cases drawn from the law with
 # alpha 30, beta 1.3, gamma 39 and lognormal scatter (tests/cli/validation/make_synthetic.py).

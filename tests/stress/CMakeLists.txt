@@ -252,5 +252,7 @@ granjump_error_test(unit_suffix_count 2 "--samples: '100k' has a suffix \\('k'\\
   sweep ${GJ_SWEEP} --samples 100k)
 granjump_error_test(enum_bad_value 2 "--format: XML not in \\{text,brief,json\\}" size --case ${GJ_EX} --format XML)
 granjump_error_test(subcommand_typo 2 "A subcommand is required. did you mean sweep \\(for sweeep\\)" sweeep --spec x)
+granjump_error_test(export_inflow_scene 2 "has an \\[inflow\\] boundary, which the LAMMPS deck does not have"
+  export --scene ${PROJECT_SOURCE_DIR}/examples/scenes/inflow-2d.toml --out ${CMAKE_CURRENT_BINARY_DIR}/export-inflow)
 granjump_error_test(export_snapshots_periodic 2 "scene.kind 'periodic_chute': --snapshots belongs to standing_jump scenes"
   export --scene ${GJ_CHUTE} --snapshots 5 --out ${CMAKE_CURRENT_BINARY_DIR}/export-y)

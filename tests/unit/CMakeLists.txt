@@ -7,6 +7,7 @@ granjump_unit_test(uncertainty_test uncertainty/distribution_test.cpp uncertaint
   uncertainty/sampling_test.cpp uncertainty/sweep_test.cpp uncertainty/balance_largest_root_test.cpp
   uncertainty/plot_test.cpp)
 granjump_unit_test(dem_test dem/engine_test.cpp dem/scene_test.cpp dem/dem_threads_test.cpp dem/outlet_test.cpp
+  dem/inflow_test.cpp
   dem/contacts_test.cpp)
 target_link_libraries(dem_test PRIVATE OpenMP::OpenMP_CXX)  # dem_threads_test: a nested region (a team smaller than asked)
 granjump_unit_test(validation_test validation/results_table_test.cpp validation/calibration_test.cpp

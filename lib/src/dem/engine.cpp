@@ -36,7 +36,7 @@ EngineConfig EngineConfig::from_scene(const Scene& s) {
 double Engine::Impl::grain_energy(std::size_t i) const {
   const double m = mass[i];
   const double ke = 0.5 * m * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
-  const double kr = 0.5 / inv_I[i] * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
+  const double kr = 0.5 * inertia(i) * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
   return ke + kr + potential_energy(i);
 }
 
@@ -98,7 +98,7 @@ void Engine::Impl::check_state(long step_index) {
   std::size_t fastest = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double v2 = g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
-    ke += 0.5 * mass[i] * v2 + 0.5 / inv_I[i] * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
+    ke += 0.5 * mass[i] * v2 + 0.5 * inertia(i) * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
     pe += potential_energy(i);
     if (v2 > v2max) v2max = v2, fastest = i;
     bool finite = true;  // every component on its own (a sum of large finite values could overflow)
@@ -235,6 +235,33 @@ void Engine::add_grain(std::int64_t id, double r, double x, double y, double z, 
   I.need_forces = true;
 }
 
+void Engine::set_kinematic(std::size_t index, bool on) {
+  auto& I = *impl_;
+  if (index >= I.g.size())
+    throw std::out_of_range(fmt::format("set_kinematic: grain index {} of {}", index, I.g.size()));
+  if (on)
+    I.inv_m[index] = 0.0, I.inv_I[index] = 0.0;
+  else
+    I.set_inertia(index);
+}
+
+bool Engine::kinematic(std::size_t index) const { return impl_->inv_m.at(index) == 0.0; }
+
+void Engine::set_velocity(std::size_t index, double vx, double vy, double vz, double wx, double wy, double wz) {
+  auto& I = *impl_;
+  if (index >= I.g.size())
+    throw std::out_of_range(fmt::format("set_velocity: grain index {} of {}", index, I.g.size()));
+  const double e0 = I.grain_energy(index);
+  auto& g = I.g;
+  const bool two = I.cfg.dim == Dimension::two_d;
+  g.vx[index] = vx, g.vz[index] = vz, g.wy[index] = wy;
+  g.vy[index] = two ? 0.0 : vy, g.wx[index] = two ? 0.0 : wx, g.wz[index] = two ? 0.0 : wz;
+  if (I.energy_ready) {  // energy guard: the kinetic energy change is brought in (or taken out)
+    const double de = I.grain_energy(index) - e0;
+    I.energy_cap += de, I.energy_avail_last = std::max(I.energy_avail_last + de, 0.0);
+  }
+}
+
 void Engine::step_recording_contacts(long n) {
   auto& I = *impl_;
   if (n > 1) step(n - 1);
@@ -269,7 +296,7 @@ Budget Engine::budget() const {
   for (std::size_t i = 0; i < n; ++i) {
     const double m = I.mass[i];
     b.kinetic_j += 0.5 * m * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
-    b.rotational_j += 0.5 / I.inv_I[i] * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
+    b.rotational_j += 0.5 * I.inertia(i) * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
     b.potential_j -= m * (I.gx * (g.x[i] + I.imgx[i] * I.cfg.length_x_m) + I.gz * g.z[i]);
     b.momentum_x += m * g.vx[i];
     b.momentum_z += m * g.vz[i];

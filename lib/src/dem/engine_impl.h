@@ -216,6 +216,9 @@ class Engine::Impl : public GrainColumns {
   double energy_avail_last = 0;  // (energy_cap - PE)_+ + M g d at the last check [J], for the per-step bound
   double mass_total = 0, mass_min = 0;
 
+  double inertia(std::size_t i) const {  // I = 0.4 m r^2 [kg m^2] (also of a kinematic grain, whose inv_I is 0)
+    return inv_I[i] > 0 ? 1.0 / inv_I[i] : 0.4 * mass[i] * g.r[i] * g.r[i];
+  }
   void set_inertia(std::size_t i) {  // mass, inv_m, inv_I of grain i from its radius
     const double r = g.r[i];
     mass[i] = cfg.grains.rho_p * 4.0 / 3.0 * pi * r * r * r;  // sphere mass [kg]

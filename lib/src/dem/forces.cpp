@@ -96,7 +96,8 @@ void Engine::Impl::pair_pass(int b, int par) {
       const double delta = rs - dist;  // overlap [m]
       if (delta > max_ov) max_ov = delta, worst_id = g.id[i];
       const V<D> nrm = (1.0 / dist) * d;  // from j to i
-      const double meff = 1.0 / (inv_m[i] + inv_m[j]);
+      const double inv_sum = inv_m[i] + inv_m[j];  // 0: two kinematic grains (their masses then, for a finite law)
+      const double meff = inv_sum > 0 ? 1.0 / inv_sum : mass[i] * mass[j] / (mass[i] + mass[j]);
       const double kn = L.pair_stiffness(ri, R[j]);  // series k_n (sec. 2.1)
       const double cn = L.damping(meff, kn);         // dashpot from e
       const V<D> vrel = gv.vel(i) - gv.vel(j);

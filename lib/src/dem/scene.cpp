@@ -149,6 +149,13 @@ std::vector<Key> scene_keys(Scene& s) {
   k.push_back(number("reservoir", "width_m", &res.width_m, 0.0, inf, true, "m"));
   k.push_back(number("reservoir", "gate_opening_m", &res.gate_opening_m, 0.0, inf, true, "m"));
   k.push_back(number("reservoir", "fill_height_m", &res.fill_height_m, 0.0, inf, true, "m"));
+  auto& in = s.inflow;
+  k.push_back(number("inflow", "thickness_m", &in.thickness_m, 0.0, inf, true, "m"));
+  k.push_back(number("inflow", "speed_m_s", &in.speed_m_s, 0.0, inf, true, "m/s"));
+  k.push_back(number("inflow", "packing", &in.packing, 0.05, 0.9));
+  k.push_back(number("inflow", "kinematic_length_over_d", &in.kinematic_length_over_d, 1.0, 1000.0));
+  k.push_back(number("inflow", "template_length_over_d", &in.template_length_over_d, 4.0, 100000.0));
+  k.push_back(number("inflow", "development_time_s", &in.development_time_s, 0.0, 1.0e4, false, "s"));
   auto& o = s.outlet;
   k.push_back(number("outlet", "open_at_fraction", &o.open_at_fraction, 0.0, 1.0, true));
   k.push_back(number("outlet", "initial_opening_m", &o.initial_opening_m, 0.0, inf, true, "m"));
@@ -241,7 +248,23 @@ Scene load_scene(const fs::path& file, const std::string& fidelity_override) {
   // 4.9 m/s; 0.5 d for the standing jump's front hitting the closed outlet at about 5 m/s), as in the example
   // scenes.
   if (!t["run"]["max_overlap_over_d"]) s.run.max_overlap_over_d = s.kind == SceneKind::standing_jump ? 0.5 : 0.3;
-  if (s.kind == SceneKind::standing_jump) {
+  s.inflow.enabled = static_cast<bool>(t["inflow"]);
+  if (s.inflow.enabled && s.kind != SceneKind::standing_jump)
+    throw InputError(fmt::format("{}: table [inflow] is for scene.kind = 'standing_jump', not '{}'", where,
+                                 to_string(s.kind)));
+  if (s.inflow.enabled && t["reservoir"])
+    throw InputError(fmt::format("{}: give either [inflow] or [reservoir], not both (a standing jump is fed by one)",
+                                 where));
+  if (s.inflow.enabled) {
+    const double x_k = s.inflow.kinematic_length_over_d * s.grains.d_m;
+    if (x_k + 10.0 * s.grains.d_m >= s.chute_length_m)
+      throw InputError(fmt::format("{}: key 'chute.length_m' = {} m leaves no chute beyond the inflow's kinematic "
+                                   "zone of {} m (need > {} m)", where, s.chute_length_m, x_k,
+                                   x_k + 10.0 * s.grains.d_m));
+    if (s.inflow.thickness_m < s.grains.d_m)
+      throw InputError(fmt::format("{}: key 'inflow.thickness_m' = {} m is thinner than one grain (d = {} m)", where,
+                                   s.inflow.thickness_m, s.grains.d_m));
+  } else if (s.kind == SceneKind::standing_jump) {
     if (s.reservoir.width_m >= s.chute_length_m)
       throw InputError(fmt::format("{}: key 'reservoir.width_m' = {} m must be < 'chute.length_m' = {} m", where,
                                    s.reservoir.width_m, s.chute_length_m));
@@ -264,6 +287,10 @@ Scene load_scene(const fs::path& file, const std::string& fidelity_override) {
                                    std::isfinite(tc) ? fmt::format("{} s", tc) : std::string("no finite value")));
   }
   return s;
+}
+
+double chute_start_m(const Scene& s) {
+  return s.inflow.enabled ? s.inflow.kinematic_length_over_d * s.grains.d_m : s.reservoir.width_m;
 }
 
 bool is_fidelity_level(const std::string& level) {

@@ -27,6 +27,11 @@ GrainState reservoir_grains(const Scene& s);  // standing_jump.cpp
 
 GrainState initial_grains(const Scene& s) {
   if (s.kind == SceneKind::periodic_chute) return make_lattice_grains(s);
+  if (s.inflow.enabled) {  // the chute starts empty
+    GrainState none;
+    none.dim = s.dim;
+    return none;
+  }
   return reservoir_grains(s);
 }
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <unordered_map>
 
 #include "granjump/platform/atomic_file.h"
 #include "granjump/core/errors.h"
@@ -187,6 +188,156 @@ void refill_reservoir(Engine& eng, const Scene& s, const RefillSlots& slots, std
         }
 }
 
+
+// ---- inflow boundary (scenes with [inflow]) -------------------------------------------------------------
+// The developed-flow template: a periodic chute of template_length_over_d d at the scene's slope, base, walls and
+// grains, holding phi h L_t of grain area (2-D) or volume (3-D, over the scene's width), started at u and run for
+// development_time_s with the mass-weighted mean speed shifted back to u after every flux sample (the profile's
+// shape develops, its mean stays). Kept in cache_dir (grain CSV) under a hash of everything it depends on.
+struct FlowTemplate {
+  GrainState g;               // positions x in [0, length_m)
+  double length_m = 0;        // L_t [m]
+  double mass_per_length = 0; // [kg/m]
+  double wall_s = 0;          // building it (0 when read from the cache)
+  bool cached = false;
+};
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+FlowTemplate developed_flow(const Scene& s, const std::filesystem::path& cache_dir) {
+  const Inflow& in = s.inflow;
+  const double d = s.grains.d_m, r_mean = 0.5 * d, sp = s.init.spacing_m;
+  const bool three = s.dim == Dimension::three_d;
+  FlowTemplate T;
+  const int nx = std::max(4, static_cast<int>(std::floor(in.template_length_over_d * d / sp)));
+  T.length_m = nx * sp;
+  const std::string key = fmt::format(
+      "inflow-template v1 dim={} zeta={:.17g} d={:.17g} spread={:.17g} rho={:.17g} mu={:.17g} e={:.17g} kn={:.17g} "
+      "E={:.17g} nu={:.17g} damping={} mu_b={:.17g} mu_w={:.17g} width={:.17g} h={:.17g} u={:.17g} phi={:.17g} "
+      "L={:.17g} t={:.17g} dt={:.17g} skin={:.17g} sp={:.17g} z0={:.17g} jitter={:.17g} vsd={:.17g} seed={} every={}",
+      granjump::to_string(s.dim), s.slope_deg, d, s.grains.size_spread, s.grains.rho_p, s.grains.mu, s.grains.e,
+      s.grains.kn_n_m, s.grains.E_pa, s.grains.kt_over_kn, static_cast<int>(s.grains.damping), s.mu_b, s.mu_w,
+      three ? s.width_m : 0.0, in.thickness_m, in.speed_m_s, in.packing, T.length_m, in.development_time_s,
+      s.run.dt_s, s.run.skin_over_d, sp, s.init.lowest_row_z_m, s.init.jitter_m, s.init.velocity_sd_m_s, s.init.seed,
+      s.steady.flux_every_steps);
+  const std::filesystem::path file =
+      cache_dir.empty() ? std::filesystem::path() : cache_dir / fmt::format("inflow-{:016x}.csv", fnv1a(key));
+  auto mass_per_length = [&](const GrainState& g) {
+    double m = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) m += sphere_mass(g.r[i], s.grains.rho_p);
+    return m / T.length_m;
+  };
+  if (!file.empty() && std::filesystem::exists(file)) {
+    T.g = read_grains_csv(file);
+    T.mass_per_length = mass_per_length(T.g);
+    T.cached = true;
+    return T;
+  }
+  const auto wall0 = clock_type::now();
+  Scene ts = s;
+  ts.kind = SceneKind::periodic_chute;
+  ts.chute_length_m = T.length_m;
+  ts.init.columns = nx;
+  ts.init.columns_y = three ? std::max(1, static_cast<int>(std::floor(s.width_m / sp + 1e-9))) : 1;
+  const double spread2 = s.grains.size_spread * s.grains.size_spread;
+  // grains needed: phi h L_t [x width] over the mean grain area (2-D) or volume (3-D); radii r (1 + s U), U in [-1, 1]
+  const double per_grain = three ? 4.0 / 3.0 * pi * r_mean * r_mean * r_mean * (1.0 + spread2)
+                                 : pi * r_mean * r_mean * (1.0 + spread2 / 3.0);
+  const double target = in.packing * in.thickness_m * T.length_m * (three ? s.width_m : 1.0);
+  const double per_row = static_cast<double>(ts.init.columns) * ts.init.columns_y;
+  ts.init.rows = static_cast<int>(std::ceil(1.25 * target / per_grain / per_row)) + 1;
+  GrainState lattice = make_lattice_grains(ts);
+  GrainState g;
+  g.dim = s.dim;
+  double filled = 0;
+  for (std::size_t i = 0; i < lattice.size() && filled < target; ++i) {  // lowest rows first
+    const double r = lattice.r[i];
+    filled += three ? 4.0 / 3.0 * pi * r * r * r : pi * r * r;
+    g.push_back(lattice.id[i], r, lattice.x[i], lattice.y[i], lattice.z[i], lattice.vx[i] + in.speed_m_s,
+                lattice.vy[i], lattice.vz[i]);
+  }
+  EngineConfig cfg = EngineConfig::from_scene(ts);
+  cfg.z_lost_m = lattice.z.empty() ? 1.0 : *std::max_element(lattice.z.begin(), lattice.z.end()) + 100.0 * d;
+  Engine eng(cfg, std::move(g));
+  const long every = s.steady.flux_every_steps;
+  const long steps = static_cast<long>(std::ceil(in.development_time_s / s.run.dt_s));
+  auto hold_mean_speed = [&]() {
+    const GrainState& gg = eng.grains();
+    double m = 0, p = 0;
+    for (std::size_t i = 0; i < gg.size(); ++i) {
+      const double mi = sphere_mass(gg.r[i], s.grains.rho_p);
+      m += mi, p += mi * gg.vx[i];
+    }
+    const double shift = in.speed_m_s - p / m;
+    for (std::size_t i = 0; i < gg.size(); ++i)
+      eng.set_velocity(i, gg.vx[i] + shift, gg.vy[i], gg.vz[i], gg.wx[i], gg.wy[i], gg.wz[i]);
+  };
+  for (long done = 0; done < steps; done += every) {
+    throw_if_stop_signal(eng.time_s(), "inflow template", 0);
+    eng.step(std::min(every, steps - done));
+    hold_mean_speed();
+  }
+  T.g = eng.grains();
+  T.mass_per_length = mass_per_length(T.g);
+  T.wall_s = std::chrono::duration<double>(clock_type::now() - wall0).count();
+  if (!file.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(cache_dir, ec);
+    if (!ec) write_grains_csv(T.g, file);  // (a cache that cannot be written is only slower)
+  }
+  return T;
+}
+
+// The template carried into the chute at u: the images of its grains enter at x_enter (r_max, so none touches the
+// back wall) as they cross it, kinematic at (u, 0, 0), and are released at x_release with the template
+// grain's velocity and spin. The mass that enters is exactly the template's mass per length times u.
+struct InflowFeed {
+  FlowTemplate tpl;
+  double u = 0, x_enter = 0, x_release = 0;
+  double tape_m = 0;                                   // the template's offset [m]
+  std::unordered_map<std::int64_t, std::size_t> of_id; // kinematic grain id -> its template grain
+  double injected_kg = 0, released_kg = 0;
+  long injected = 0, released = 0;
+
+  // Advance the tape by u t [m] and insert the images that crossed x_enter.
+  void inject(Engine& eng, double t_s, std::int64_t& next_id, double rho_p) {
+    const double L = tpl.length_m, before = tape_m;
+    tape_m += u * t_s;
+    const GrainState& T = tpl.g;
+    for (std::size_t i = 0; i < T.size(); ++i) {
+      const double c0 = std::floor((T.x[i] + before) / L), c1 = std::floor((T.x[i] + tape_m) / L);
+      for (double c = c0 + 1; c <= c1; ++c) {  // (one image per sample unless u t > L)
+        const double x = x_enter + T.x[i] + tape_m - c * L;
+        eng.add_grain(next_id, T.r[i], x, T.y[i], T.z[i], u, 0.0, 0.0);
+        eng.set_kinematic(eng.grains().size() - 1, true);
+        of_id.emplace(next_id++, i);
+        injected_kg += sphere_mass(T.r[i], rho_p), ++injected;
+      }
+    }
+  }
+  // Release the kinematic grains beyond x_release with their template velocity and spin; their mass [kg].
+  double release(Engine& eng, double rho_p) {
+    const GrainState& g = eng.grains();
+    const GrainState& T = tpl.g;
+    double kg = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (g.x[i] < x_release || !eng.kinematic(i)) continue;
+      const auto it = of_id.find(g.id[i]);
+      const std::size_t k = it->second;
+      of_id.erase(it);
+      eng.set_kinematic(i, false);
+      eng.set_velocity(i, T.vx[k], T.vy[k], T.vz[k], T.wx[k], T.wy[k], T.wz[k]);
+      kg += sphere_mass(g.r[i], rho_p), ++released;
+    }
+    released_kg += kg;
+    return kg;
+  }
+};
+
 // The steady-state tests of one flux sample fs (after the outlet opened): the paper's (means of the last
 // flux_window Q1 and Q2) and the strict one (jump drift and Q1, Q2 over their windows); first-pass times into R.
 void steady_tests(FluxSample& fs, StandingJumpResult& R, std::deque<std::pair<double, double>>& xs_hist,
@@ -220,6 +371,7 @@ void steady_tests(FluxSample& fs, StandingJumpResult& R, std::deque<std::pair<do
 struct GateGeometry {
   double H = 0, L_c = 0, x_out = 0, t_sample = 0, rate_limit_m_s = 0;
   std::size_t velocity_samples = 10;
+  std::size_t plate = 2;  // the outlet gate's plate
 };
 void move_outlet(Engine& eng, const OutletControl& oc, const GateGeometry& gate, double t, double x_target,
                  double x_smooth, const std::deque<std::pair<double, double>>& xs_hist, double& rate,
@@ -252,7 +404,7 @@ void move_outlet(Engine& eng, const OutletControl& oc, const GateGeometry& gate,
     }
     if (next != opening) {
       opening = next;
-      eng.set_plate_low(2, opening);
+      eng.set_plate_low(gate.plate, opening);
     }
   }
 }
@@ -297,11 +449,11 @@ bool left_the_chute(StandingJumpResult& R, const JumpEstimate& je, const OutletC
   if (x_smooth < x_lo) {
     if (je.froude < 1.0) {
       R.verdict = JumpVerdict::subcritical;
-      R.verdict_detail = fmt::format("the jump reached the reservoir gate at t = {:.2f} s; the incoming flow is "
+      R.verdict_detail = fmt::format("the jump reached the chute's upstream end at t = {:.2f} s; the incoming flow is "
                                      "subcritical (Fr = {:.2f})", t, je.froude);
     } else {
       R.verdict = JumpVerdict::no_jump;
-      R.verdict_detail = fmt::format("the jump reached the reservoir gate at t = {:.2f} s with the outlet at "
+      R.verdict_detail = fmt::format("the jump reached the chute's upstream end at t = {:.2f} s with the outlet at "
                                      "{:.3f} m (of max {:.3f} m)", t, opening, oc.max_opening_m);
     }
     return true;
@@ -345,7 +497,7 @@ long reservoir_count(const GrainState& g, double x_gate, double rho_p, double& m
 SnapshotManifest snapshot_manifest(const Scene& s) {
   SnapshotManifest man;
   man.dim = s.dim, man.slope_deg = s.slope_deg, man.d_m = s.grains.d_m, man.rho_p = s.grains.rho_p;
-  man.width_m = s.width_m, man.chute_length_m = s.chute_length_m, man.ignore_x_below_m = s.reservoir.width_m;
+  man.width_m = s.width_m, man.chute_length_m = s.chute_length_m, man.ignore_x_below_m = chute_start_m(s);
   return man;
 }
 
@@ -391,6 +543,14 @@ struct JumpRun {
   }
   static Engine make_engine(const Scene& s, std::int64_t& next_id) {
     EngineConfig cfg = EngineConfig::from_scene(s);
+    if (s.inflow.enabled) {  // an empty chute: back wall at x = 0, outlet gate (closed)
+      cfg.z_lost_m = 20.0 * s.inflow.thickness_m + 100.0 * s.grains.d_m;
+      GrainState none;
+      none.dim = s.dim;
+      Engine eng(cfg, std::move(none));
+      eng.set_plates({{0.0, 0.0}, {s.chute_length_m, 0.0}});
+      return eng;
+    }
     cfg.z_lost_m = s.reservoir.fill_height_m + 100.0 * s.grains.d_m;
     GrainState g0 = reservoir_grains(s);
     next_id = static_cast<std::int64_t>(g0.size());
@@ -400,12 +560,32 @@ struct JumpRun {
     return eng;
   }
 
-  JumpRun(const Scene& scene, const RunOptions& options) : s(prepared(scene, options)), opt(options) {}
+  JumpRun(const Scene& scene, const RunOptions& options) : s(prepared(scene, options)), opt(options) {
+    if (s.inflow.enabled) {
+      feed = std::make_unique<InflowFeed>();
+      feed->tpl = developed_flow(s, opt.cache_dir);
+      feed->u = s.inflow.speed_m_s;
+      feed->x_enter = 0.5 * d * (1 + s.grains.size_spread);
+      feed->x_release = x_gate;
+      R.inflow.enabled = true;
+      R.inflow.template_grains = feed->tpl.g.size();
+      R.inflow.template_length_m = feed->tpl.length_m;
+      R.inflow.template_wall_s = feed->tpl.wall_s;
+      R.inflow.template_cached = feed->tpl.cached;
+      R.inflow.target_kg_s = feed->tpl.mass_per_length * feed->u;
+      // feed-forward: the gate opening that passes the inflow at critical speed, h F^(2/3) (the free overfall's
+      // critical depth (q^2/g cos zeta)^(1/3) of the flux h u)
+      const double F = feed->u / std::sqrt(gravity_m_s2 * s.inflow.thickness_m * cos_z);
+      R.inflow.gate_feed_forward_m = std::min(oc.max_opening_m, s.inflow.thickness_m * std::cbrt(F * F));
+    }
+  }
 
   const Scene s;
   const RunOptions& opt;
-  const double d = s.grains.d_m, H = s.reservoir.gate_opening_m, dt = s.run.dt_s;  // [m], [m], [s]
-  const double x_gate = s.reservoir.width_m, x_out = s.chute_length_m;             // [m]
+  // H: the reservoir gate's opening, or the inflow's thickness (the controller's scale) [m]
+  const double d = s.grains.d_m, H = s.inflow.enabled ? s.inflow.thickness_m : s.reservoir.gate_opening_m;
+  const double dt = s.run.dt_s;                                                     // [s]
+  const double x_gate = chute_start_m(s), x_out = s.chute_length_m;                 // [m]
   const double cos_z = std::cos(s.slope_deg * pi / 180.0);
   const double L_c = x_out - x_gate;  // gate -> outlet [m]
   const SteadyCriteria& st = s.steady;
@@ -416,7 +596,7 @@ struct JumpRun {
   const clock_type::time_point wall0 = clock_type::now();
   long particle_steps = 0;
   // top insertion slots across the reservoir (x; and y in 3-D), at the initial fill height
-  const RefillSlots slots = refill_slots(s);
+  const RefillSlots slots = s.inflow.enabled ? RefillSlots{} : refill_slots(s);
   std::mt19937_64 rng{s.init.seed + 0x9e3779b97f4a7c15ULL};
   long pending_insert = 0;
   double m_res_prev = 0, m_res = 0;
@@ -433,7 +613,9 @@ struct JumpRun {
   const double tau = oc.jump_smoothing_s;  // s: smoothing time of the jump position
   const std::size_t nv = static_cast<std::size_t>(oc.jump_velocity_samples);
   const double margin = oc.end_margin_over_d * d;  // [m]
-  const GateGeometry gate{H, L_c, x_out, t_sample, oc.max_gate_speed_m_s, nv};
+  const std::size_t outlet_plate = s.inflow.enabled ? 1 : 2;
+  const GateGeometry gate{H, L_c, x_out, t_sample, oc.max_gate_speed_m_s, nv, outlet_plate};
+  std::unique_ptr<InflowFeed> feed;  // inflow scenes
   long samples = 0;
   clock_type::time_point last_progress;
 
@@ -452,13 +634,16 @@ struct JumpRun {
 
   StandingJumpResult run() {
     // Phase 0: fill (settle with both gates closed), in chunks so that a stop signal is seen within 1000 steps
-    for (long done = 0; done < s.run.settle_steps; done += 1000) {
+    // (an inflow starts at once into the empty chute)
+    for (long done = 0; !feed && done < s.run.settle_steps; done += 1000) {
       throw_if_stop_signal(eng.time_s(), "settling", 0);
       advance(std::min(1000L, s.run.settle_steps - done));
     }
     R.gate_open_time_s = eng.time_s();
-    eng.set_plate_low(1, H);
-    n_res_prev = count_reservoir(m_res_prev);
+    if (!feed) {
+      eng.set_plate_low(1, H);
+      n_res_prev = count_reservoir(m_res_prev);
+    }
     last_progress = clock_type::now();
     while (!sample()) {
     }
@@ -469,6 +654,11 @@ struct JumpRun {
     if (s.output.snapshot_dir.empty()) R.snapshots_written = 0;
     finish_result(R, eng, std::chrono::duration<double>(clock_type::now() - wall0).count(), particle_steps, x_smooth,
                   opening);
+    if (feed) {
+      R.inflow.injected_kg = feed->injected_kg, R.inflow.released_kg = feed->released_kg;
+      R.inflow.injected_grains = feed->injected;
+      R.inflow.injection_time_s = eng.time_s() - R.gate_open_time_s;
+    }
     if (!s.output.flux_csv.empty()) write_file_atomically(s.output.flux_csv, flux_csv_text(R.history));
     return R;
   }
@@ -483,15 +673,26 @@ struct JumpRun {
     // Q2: grains through the outlet (x beyond the outlet plate), removed
     double q2_mass = 0;
     const std::vector<std::size_t> out = outlet_grains(eng.grains(), x_out, d, s.grains.rho_p, t, q2_mass);
-    // Q1: net grains that left the reservoir since the last sample
-    const long n_res = count_reservoir(m_res);
-    const long q1 = n_res_prev - n_res;
-    const double q1_mass = m_res_prev - m_res;
-    if (!out.empty()) eng.remove_grains(out);
-    // keep the reservoir full: insert as many as left, at free top slots
-    pending_insert += std::max(0L, q1);
-    if (pending_insert > 0) refill_reservoir(eng, s, slots, rng, pending_insert, next_id);
-    n_res_prev = count_reservoir(m_res_prev);
+    long q1 = 0;
+    double q1_mass = 0;
+    if (feed) {
+      // Q1: grains released at the end of the inflow's kinematic zone; then the template's next images enter
+      const long before = feed->released;
+      q1_mass = feed->release(eng, s.grains.rho_p);
+      q1 = feed->released - before;
+      if (!out.empty()) eng.remove_grains(out);
+      feed->inject(eng, t_sample, next_id, s.grains.rho_p);
+    } else {
+      // Q1: net grains that left the reservoir since the last sample
+      const long n_res = count_reservoir(m_res);
+      q1 = n_res_prev - n_res;
+      q1_mass = m_res_prev - m_res;
+      if (!out.empty()) eng.remove_grains(out);
+      // keep the reservoir full: insert as many as left, at free top slots
+      pending_insert += std::max(0L, q1);
+      if (pending_insert > 0) refill_reservoir(eng, s, slots, rng, pending_insert, next_id);
+      n_res_prev = count_reservoir(m_res_prev);
+    }
     R.grains_max = std::max(R.grains_max, eng.grains().size());
 
     // jump position and its smoothed value
@@ -509,8 +710,8 @@ struct JumpRun {
     if (phase == "bore") {
       if (x_smooth <= x_target && je.found) {
         phase = "control";
-        opening = oc.initial_opening_m;
-        eng.set_plate_low(2, opening);
+        opening = feed ? R.inflow.gate_feed_forward_m : oc.initial_opening_m;
+        eng.set_plate_low(outlet_plate, opening);
         R.outlet_open_time_s = t;
         x_target = x_smooth;
         last_control_t = t;
@@ -523,6 +724,7 @@ struct JumpRun {
       if (left_the_chute(R, je, oc, t, x_smooth, opening, x_gate + margin, x_out - margin)) return true;
       if (phase == "control" && R.strict_steady_time_s >= 0) {
         phase = "snapshots";
+        R.wall_at_steady_s = std::chrono::duration<double>(clock_type::now() - wall0).count();
         next_snapshot_t = t;
         if (!s.output.snapshot_dir.empty() && s.output.snapshots > 0)
           snaps = std::make_unique<SnapshotWriter>(s.output.snapshot_dir, man);
@@ -585,6 +787,17 @@ std::string StandingJumpResult::to_json() const {
   j["grains"] = {{"end", grains_end}, {"max", grains_max}};
   j["performance"] = {{"wall_s", wall_s}, {"steps", steps}, {"threads", threads},
                       {"particle_steps_per_second", particle_steps_per_second}};
+  j["performance"]["wall_at_steady_s"] = wall_at_steady_s < 0 ? nlohmann::json(nullptr) : nlohmann::json(wall_at_steady_s);
+  if (inflow.enabled)
+    j["inflow"] = {{"template", {{"grains", inflow.template_grains}, {"length_m", inflow.template_length_m},
+                                 {"wall_s", inflow.template_wall_s}, {"cached", inflow.template_cached}}},
+                   {"target_mass_flux_kg_s", inflow.target_kg_s},
+                   {"injected_mass_kg", inflow.injected_kg},
+                   {"injected_mass_flux_kg_s", inflow.injected_kg_s()},
+                   {"released_mass_kg", inflow.released_kg},
+                   {"injected_grains", inflow.injected_grains},
+                   {"inflow_time_s", inflow.injection_time_s},
+                   {"gate_feed_forward_m", inflow.gate_feed_forward_m}};
   j["output"] = {{"snapshot_dir", snapshot_dir.string()}, {"snapshots", snapshots_written},
                  {"flux_csv", flux_csv.string()}, {"flux_samples", history.size()}};
   return j.dump(2) + "\n";
@@ -603,6 +816,15 @@ std::string StandingJumpResult::report() const {
   o += fmt::format("{} snapshots{}; {} flux samples{}\n", snapshots_written,
                    snapshot_dir.empty() ? "" : " in " + snapshot_dir.string(), history.size(),
                    flux_csv.empty() ? "" : " in " + flux_csv.string());
+  if (inflow.enabled)
+    o += fmt::format("inflow: {:.4g} kg/s entered over {:.2f} s against the target {:.4g} kg/s ({:+.3f} %); template "
+                     "{} grains over {:.3f} m ({}); the outlet opened at {:.3f} m (feed-forward)\n",
+                     inflow.injected_kg_s(), inflow.injection_time_s, inflow.target_kg_s,
+                     inflow.target_kg_s > 0 ? 100 * (inflow.injected_kg_s() / inflow.target_kg_s - 1) : 0.0,
+                     inflow.template_grains, inflow.template_length_m,
+                     inflow.template_cached ? std::string("from the cache")
+                                            : fmt::format("built in {:.2f} s", inflow.template_wall_s),
+                     inflow.gate_feed_forward_m);
   o += fmt::format("wall {:.2f} s, {} steps, {:.4g} particle-steps/s, {} thread(s)\n", wall_s, steps,
                    particle_steps_per_second, threads);
   return o;

@@ -693,6 +693,10 @@ std::string chute_header(const Scene& s, const LammpsDeck& deck, double zeta, do
 }  // namespace
 
 LammpsDeck make_lammps_deck(const Scene& s, const GrainState& g, const LammpsDeckOptions& o) {
+  if (s.inflow.enabled)
+    throw InputError(fmt::format("{}: the scene has an [inflow] boundary, which the LAMMPS deck does not have (a "
+                                 "deck feeds a standing jump from the reservoir only): export a scene with "
+                                 "[reservoir]", s.source.string()));
   if (g.size() == 0) throw InputError(fmt::format("{}: the scene starts with no grains", s.source.string()));
   if (s.kind == dem::SceneKind::standing_jump) return standing_jump_deck(s, g, o);
   check_chute_options(s, o);

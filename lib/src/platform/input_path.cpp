@@ -1,5 +1,6 @@
 #include "granjump/platform/input_path.h"
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "granjump/core/coefficients.h"
@@ -35,6 +36,17 @@ std::string resolve_input_path(const std::string& path) {
     if (found(in_source)) return in_source.string();
   }
   return path;
+}
+
+std::string cache_directory() {
+  auto env = [](const char* name) -> std::string {
+    const char* v = std::getenv(name);
+    return v && *v ? std::string(v) : std::string();
+  };
+  if (std::string d = env("GRANJUMP_CACHE_DIR"); !d.empty()) return d;
+  if (std::string d = env("XDG_CACHE_HOME"); !d.empty()) return d + "/granjump";
+  if (std::string d = env("HOME"); !d.empty()) return d + "/.cache/granjump";
+  return {};
 }
 
 }  // namespace granjump

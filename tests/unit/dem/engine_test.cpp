@@ -358,5 +358,71 @@ TEST(DemInvariants, RunawayOverlapStopsWithStepAndGrain) {
   }
 }
 
+// Kinematic grains (the inflow boundary): a kinematic grain drifts at its own velocity whatever the forces.
+TEST(DemKinematic, GrainOnTheBaseKeepsItsVelocityUnderGravityAndFriction) {
+  EngineConfig c = on_base(24.0, 0.5, 0.5);  // mu_b > tan(zeta): a free grain would stop
+  const double r = 0.02, v = 1.3;
+  GrainState g;
+  g.dim = c.dim;
+  g.push_back(0, r, 0.1, 0, r - 1e-4, v, 0, 0);  // overlapping the base: a base contact every step
+  Engine eng(c, g);
+  eng.set_kinematic(0, true);
+  EXPECT_TRUE(eng.kinematic(0));
+  const long n = 4000;
+  eng.step(n);
+  EXPECT_EQ(eng.grains().vx[0], v);
+  EXPECT_EQ(eng.grains().vz[0], 0.0);
+  EXPECT_EQ(eng.grains().wy[0], 0.0);
+  EXPECT_NEAR(eng.grains().x[0], 0.1 + n * c.dt_s * v, 1e-9);
+  EXPECT_EQ(eng.grains().z[0], r - 1e-4);
+  eng.set_kinematic(0, false);  // an ordinary grain again: the base pushes it out and friction spins it up
+  EXPECT_FALSE(eng.kinematic(0));
+  eng.step(2000);
+  EXPECT_GT(eng.grains().z[0], r - 1e-4);
+  // friction spun it up until it rolls: contact point at rest, v_x = r w_y (w_y was held at 0)
+  EXPECT_NEAR(eng.grains().vx[0], r * eng.grains().wy[0], 0.02 * v);
+  EXPECT_GT(eng.grains().vx[0], v);  // rolling down the slope
+}
+
+TEST(DemKinematic, PushesAFreeGrainAsAMovingWallOfItsMass) {
+  // A kinematic grain at U hits an equal free grain at rest, head on: in the kinematic grain's frame the free
+  // grain hits a wall at -U with the pair's stiffness and effective mass m (1 / (0 + 1/m)), so with the exact_e
+  // dashpot it leaves at U (1 + e) in the lab frame.
+  for (double e : {0.3, 0.5, 0.8}) {
+    EngineConfig c = free_space(Dimension::two_d, e, 0.0);
+    c.grains.damping = GrainParameters::Damping::exact_e;
+    const double r = 0.02, U = 0.4, m = sphere_mass(r, c.grains.rho_p);
+    // contact time of a grain of mass m on a spring k (the wall's effective mass)
+    c.dt_s = kPi / std::sqrt(c.grains.kn_n_m / m) / 400.0;
+    GrainState g;
+    g.dim = c.dim;
+    g.push_back(0, r, 0.0, 0.0, 0.1, U, 0, 0);
+    g.push_back(1, r, 2 * r + 1e-4, 0.0, 0.1, 0, 0, 0);
+    Engine eng(c, g);
+    eng.set_kinematic(0, true);
+    eng.step(static_cast<long>((1e-4 / U + 3 * kPi / std::sqrt(c.grains.kn_n_m / m)) / c.dt_s) + 100);
+    EXPECT_EQ(eng.grains().vx[0], U);
+    EXPECT_GT(eng.grains().x[1] - eng.grains().x[0], 2 * r);  // separated
+    EXPECT_NEAR(eng.grains().vx[1], U * (1 + e), 2e-3 * U) << "e = " << e;
+  }
+}
+
+TEST(DemKinematic, SetVelocityCountsItsEnergyInTheGuard) {
+  // a grain given 50 m/s in a box where gravity released almost nothing: without the guard's credit for the
+  // change, its kinetic energy would exceed 10 x the available energy and the step would throw
+  EngineConfig c = on_base(0.0, 0.3, 0.5);
+  const double r = 0.02;
+  GrainState g;
+  g.dim = c.dim;
+  g.push_back(0, r, 0.1, 0, r, 0, 0, 0);
+  g.push_back(1, r, 0.5, 0, r, 0, 0, 0);
+  Engine eng(c, g);
+  eng.step(10);
+  eng.set_velocity(1, 50.0, 0, 0, 0, 0, 0);
+  EXPECT_NO_THROW(eng.step(100));
+  EXPECT_GT(eng.grains().vx[1], 40.0);
+  EXPECT_EQ(eng.grains().vx[0], 0.0);
+}
+
 }  // namespace
 }  // namespace granjump::dem

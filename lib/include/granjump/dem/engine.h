@@ -104,6 +104,15 @@ class Engine {
   void remove_grains(std::vector<std::size_t> indices);
   void add_grain(std::int64_t id, double r, double x, double y, double z, double vx, double vy, double vz);
 
+  // Kinematic grains (the inflow boundary, dem/standing_jump.h): a kinematic grain keeps its velocity and spin
+  // whatever the forces on it (inverse mass and inertia 0) and drifts with them; its contacts act on the other
+  // grains as those of a grain of its own mass and radius moving so. off: an ordinary grain again.
+  void set_kinematic(std::size_t index, bool on);
+  bool kinematic(std::size_t index) const;
+  // Set grain `index`'s velocity [m/s] and angular velocity [rad/s] (the energy guard counts the change as energy
+  // brought in or taken out, as for an inserted grain).
+  void set_velocity(std::size_t index, double vx, double vy, double vz, double wx, double wy, double wz);
+
   // Advance n steps, the last one with its force pass recorded (contact_records(), until the next recorded
   // pass): the n - 1 steps before it run the unrecorded variant, and recording alters no force, so the
   // trajectory is that of step(n) bit for bit. n = 0: records the force evaluation a pending change (new

@@ -13,6 +13,8 @@
 //   [run]       dt_s, settle_steps, steps, threads, skin_over_d, max_dt_over_contact_time,
 //               max_overlap_over_d
 //   [reservoir] width_m, gate_opening_m (H), fill_height_m           (standing_jump)
+//   [inflow]    thickness_m, speed_m_s, packing, kinematic_length_over_d, template_length_over_d,
+//               development_time_s     (standing_jump without a reservoir: a developed flow enters at x = 0)
 //   [outlet]    open_at_fraction, initial_opening_m, max_opening_m, gain_position_per_s,
 //               gain_velocity, controller_interval_s, lowering, max_gate_speed_m_s, jump_smoothing_s,
 //               jump_velocity_samples, end_margin_over_d                 (standing_jump)
@@ -76,6 +78,22 @@ struct Reservoir {
   double fill_height_m = 1.2;    // initial fill (>= 3H); kept full by inserting at the top
 };
 
+// The inflow boundary of a standing_jump scene (instead of the reservoir, dem/standing_jump.h): a developed flow
+// of thickness h, depth-averaged speed u and packing phi enters at x = 0. Its grains come from a template, a
+// periodic chute of template_length_over_d d at the scene's slope, friction and grains, run for
+// development_time_s with its mass-weighted mean speed held at u; the template is carried into the chute at u
+// (kinematic grains over 0 <= x < kinematic_length_over_d d) and each grain released there with its own
+// velocity and spin.
+struct Inflow {
+  bool enabled = false;                  // the scene has an [inflow] table
+  double thickness_m = 0.4;              // h [m]
+  double speed_m_s = 3.0;                // u [m/s]
+  double packing = 0.6;                  // phi: the template holds phi h L_t of grain area (2-D) / volume (3-D)
+  double kinematic_length_over_d = 4.0;  // [d]
+  double template_length_over_d = 40.0;  // [d]
+  double development_time_s = 2.0;       // [s]
+};
+
 struct OutletControl {
   double open_at_fraction = 0.5;     // open when the bore reaches this fraction of gate->outlet
   double initial_opening_m = 0.2;    // outlet opening when first opened [m]
@@ -125,10 +143,14 @@ struct Scene {
   InitialLattice init;
   RunParameters run;
   Reservoir reservoir;
+  Inflow inflow;
   OutletControl outlet;
   SteadyCriteria steady;
   OutputOptions output;
 };
+
+// The x where the chute's measured part begins: the reservoir gate, or the end of the inflow's kinematic zone [m].
+double chute_start_m(const Scene& scene);
 
 // Read a scene file. Throws InputError naming the file, key, value and valid range; unknown keys and
 // tables are rejected. Relative output paths are taken relative to the current directory.

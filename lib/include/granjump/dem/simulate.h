@@ -2,6 +2,7 @@
 // benchmark); a standing_jump scene runs the paper's procedure (sec. 2.2), see standing_jump.h.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -27,6 +28,7 @@ struct RunOptions {
   std::optional<int> threads;     // overrides [run] threads
   bool check = false;             // track the energy and momentum budget
   ProgressCallback progress;      // called about twice a second (may be empty)
+  std::filesystem::path cache_dir;  // the inflow templates kept here (empty: built every run)
 };
 
 // Refuse time steps above run.max_dt_over_contact_time x the binary contact time (InputError naming both).

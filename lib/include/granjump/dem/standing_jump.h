@@ -7,7 +7,8 @@
 // flux_window Q1 and Q2 within flux_tolerance) and a strict one (jump drift below drift_max_over_d d over
 // drift_window_s AND Q1, Q2 means over long_window_s within long_tolerance). At the strict steady state,
 // `snapshots` snapshots snapshot_interval_s apart are written in the shared snapshot format.
-// Jump position (on the fly, for the controller): the chute is binned in 2 d columns; the jump is the first
+// With [inflow] instead of [reservoir] (scene.h), a developed flow enters at x = 0 (InflowSummary); the rest
+// is the same procedure. Jump position (on the fly, for the controller): the chute is binned in 2 d columns; the jump is the first
 // column downstream of the fastest one whose mean grain speed is below half the fastest column's speed.
 #pragma once
 
@@ -37,6 +38,21 @@ struct FluxSample {
   bool paper_test = false, strict_test = false;
 };
 
+// The inflow boundary's account (scenes with [inflow]): the template, the mass that entered against the target
+// (the template's mass per length x u), and the gate's feed-forward opening.
+struct InflowSummary {
+  bool enabled = false;
+  std::size_t template_grains = 0;
+  double template_length_m = 0, template_wall_s = 0;
+  bool template_cached = false;
+  double target_kg_s = 0;          // [kg/s]
+  double injected_kg = 0, released_kg = 0;  // entered the chute / released at the kinematic zone's end [kg]
+  long injected_grains = 0;
+  double injection_time_s = 0;     // simulated time of the inflow [s]
+  double gate_feed_forward_m = 0;  // the outlet's opening when it first opens [m]
+  double injected_kg_s() const { return injection_time_s > 0 ? injected_kg / injection_time_s : 0; }
+};
+
 struct StandingJumpResult {
   std::string scene_file, fidelity;
   Dimension dim = Dimension::two_d;
@@ -52,7 +68,9 @@ struct StandingJumpResult {
   std::size_t grains_end = 0, grains_max = 0;
   long steps = 0;
   double wall_s = 0, particle_steps_per_second = 0;
+  double wall_at_steady_s = -1;      // wall time when the strict steady state began (< 0: never)
   int threads = 1;
+  InflowSummary inflow;
   std::filesystem::path snapshot_dir, flux_csv;
   int snapshots_written = 0;
   std::vector<FluxSample> history;

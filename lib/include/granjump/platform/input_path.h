@@ -12,4 +12,8 @@ namespace granjump {
 // and paths found nowhere are returned unchanged, so an error names what was typed.
 std::string resolve_input_path(const std::string& path);
 
+// Where granjump keeps what it can rebuild (the DEM's inflow templates): $GRANJUMP_CACHE_DIR, else
+// $XDG_CACHE_HOME/granjump, else $HOME/.cache/granjump; empty (keep nothing) when none is set.
+std::string cache_directory();
+
 }  // namespace granjump

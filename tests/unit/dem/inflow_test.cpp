@@ -1,0 +1,114 @@
+// The inflow boundary of a standing_jump scene ([inflow], dem/standing_jump.h): the scene keys, the exact mass
+// flux, mass conservation through the chute, the template's held mean speed and the template cache.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "granjump/core/errors.h"
+#include "granjump/dem/grains.h"
+#include "granjump/dem/scene.h"
+#include "granjump/dem/standing_jump.h"
+
+namespace granjump::dem {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = 3.14159265358979323846;
+
+const fs::path example = fs::path(GRANJUMP_SOURCE_DIR) / "examples/scenes/inflow-2d.toml";
+
+std::string message_of(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / ("granjump-inflow-" + name);
+  std::ofstream(p) << text;
+  try {
+    (void)load_scene(p);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DemInflow, SceneKeysAreCheckedAndNameTheirRange) {
+  const std::string sj = "[scene]\nkind = \"standing_jump\"\n[chute]\nlength_m = 4.0\n";
+  EXPECT_NE(message_of("a.toml", sj + "[inflow]\nthickness_m = 0.2\n[reservoir]\nwidth_m = 0.6\n").find("not both"),
+            std::string::npos);
+  EXPECT_NE(message_of("b.toml", "[scene]\nkind = \"periodic_chute\"\n[inflow]\nthickness_m = 0.2\n")
+                .find("[inflow] is for scene.kind = 'standing_jump'"),
+            std::string::npos);
+  const std::string m = message_of("c.toml", sj + "[inflow]\npacking = 0.95\n");
+  EXPECT_NE(m.find("'inflow.packing' = 0.95"), std::string::npos) << m;
+  EXPECT_NE(m.find("<= 0.9"), std::string::npos) << m;
+  EXPECT_NE(message_of("d.toml", sj + "[inflow]\nthickness_m = 0.01\n").find("thinner than one grain"),
+            std::string::npos);
+  EXPECT_NE(message_of("e.toml", "[scene]\nkind = \"standing_jump\"\n[chute]\nlength_m = 0.5\n[inflow]\n")
+                .find("leaves no chute beyond the inflow's kinematic zone"),
+            std::string::npos);
+  EXPECT_NE(message_of("f.toml", sj + "[inflow]\nspeed = 3\n").find("unknown key 'inflow.speed'"), std::string::npos);
+  const Scene s = load_scene(example);
+  EXPECT_TRUE(s.inflow.enabled);
+  EXPECT_DOUBLE_EQ(chute_start_m(s), 4 * 0.04);  // the kinematic zone's end
+}
+
+Scene short_run() {
+  Scene s = load_scene(example);
+  s.output.snapshot_dir.clear(), s.output.snapshots = 0, s.output.flux_csv.clear();
+  s.steady.max_time_s = 3.0;  // the front has not reached the outlet yet: a timeout verdict, all the mass in the chute
+  return s;
+}
+
+TEST(DemInflow, EnteringMassFluxIsExactAndConserved) {
+  const fs::path cache = fs::temp_directory_path() / "granjump-inflow-cache";
+  fs::remove_all(cache);
+  RunOptions ro;
+  ro.threads = 1;
+  ro.cache_dir = cache;
+  const Scene s = short_run();
+  const StandingJumpResult r = run_standing_jump(s, ro);
+  ASSERT_TRUE(r.inflow.enabled);
+  EXPECT_FALSE(r.inflow.template_cached);
+  // target from the inputs: phi h (area of disks per length) x the sphere mass per disk area, rho (4/3) r
+  // <r^3>/<r^2> (radii r (1 + s U), U uniform on [-1, 1]), times u; the template matches it to one grain
+  const double rm = 0.02, sp = 0.15, rho = 2500, phi = 0.58, h = 0.21, u = 3.2;
+  const double mass_per_area = rho * 4.0 / 3.0 * rm * (1 + sp * sp) / (1 + sp * sp / 3);
+  const double expected_kg_s = phi * h * mass_per_area * u;
+  EXPECT_NEAR(r.inflow.target_kg_s, expected_kg_s, 0.03 * expected_kg_s)  // (the radii drawn, not their mean)
+      << "template " << r.inflow.template_grains << " grains over " << r.inflow.template_length_m << " m";
+  // the mass that entered is the template's mass per length times the tape's travel: within one template grain
+  const double travel = u * r.inflow.injection_time_s;
+  const double grain_kg = rho * 4.0 / 3.0 * kPi * std::pow(rm * (1 + sp), 3);
+  EXPECT_NEAR(r.inflow.injected_kg, r.inflow.target_kg_s / u * travel, grain_kg);
+  EXPECT_NEAR(r.inflow.injected_kg_s(), r.inflow.target_kg_s, 0.01 * r.inflow.target_kg_s);
+  // conservation: what entered is in the chute or went through the outlet
+  double out_kg = 0;
+  for (const auto& f : r.history) out_kg += f.q2_kg_s * (s.steady.flux_every_steps * s.run.dt_s);
+  EXPECT_EQ(r.verdict, JumpVerdict::timeout);
+  EXPECT_GT(r.grains_end, 100u);
+  EXPECT_GT(r.inflow.released_kg, 0.5 * r.inflow.injected_kg);  // most have left the kinematic zone
+  EXPECT_LE(r.inflow.released_kg, r.inflow.injected_kg);
+  EXPECT_EQ(static_cast<std::size_t>(r.inflow.injected_grains), r.grains_end) << "no grain left the chute by 3 s";
+  EXPECT_EQ(out_kg, 0.0);
+
+  // the cached template: its mass-weighted mean speed is u, and a second run from it is the same run
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(cache)) {
+    ++files;
+    const GrainState t = read_grains_csv(e.path());
+    double m = 0, p = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) m += t.r[i] * t.r[i] * t.r[i], p += t.r[i] * t.r[i] * t.r[i] * t.vx[i];
+    EXPECT_NEAR(p / m, u, 1e-12);
+    EXPECT_EQ(t.size(), r.inflow.template_grains);
+  }
+  EXPECT_EQ(files, 1u);
+  const StandingJumpResult again = run_standing_jump(s, ro);
+  EXPECT_TRUE(again.inflow.template_cached);
+  EXPECT_EQ(again.inflow.injected_kg, r.inflow.injected_kg);
+  EXPECT_EQ(again.grains_end, r.grains_end);
+  EXPECT_EQ(again.history.back().jump_x_m, r.history.back().jump_x_m);
+  fs::remove_all(cache);
+}
+
+}  // namespace
+}  // namespace granjump::dem
