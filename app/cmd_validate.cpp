@@ -11,6 +11,9 @@
 #include "granjump/platform/atomic_file.h"
 #include "granjump/core/errors.h"
 #include "granjump/platform/interrupt.h"
+#include "granjump/design/dam.h"
+#include "granjump/platform/input_path.h"
+#include "granjump/validation/design_check.h"
 #include "granjump/validation/validate.h"
 
 namespace granjump::cli {
@@ -24,6 +27,11 @@ struct ValidateCliOptions {
   std::vector<std::string> coefficients;
   int threads = 1;
   bool retry_failed = false;
+  // --design
+  std::string design, dim = "2d", format = "text";
+  double lab_d = 0;
+  int seeds = 1, tuning_runs = 3;
+  double tolerance = 0.05;
 };
 
 }  // namespace
@@ -53,7 +61,49 @@ void register_validate(CLI::App& app) {
   sub->add_option("--plot", opt->plot, "write the figure-4/6/7 equivalents (PNG, gnuplot) into this directory");
   // --table runs no simulation: the simulation's options would be ignored, so they are refused with it.
   for (CLI::Option* o : {threads, retry, results, index}) t->excludes(o);
+  auto* design = sub->add_option("--design", opt->design,
+                                 "re-simulate this size case file (TOML) as a similarity scene at its F, h/d, phi, "
+                                 "zeta, mu_b, mu; measured L and h2 against size's predictions");
+  auto* dim = sub->add_option("--dim", opt->dim, "with --design: the simulated dimension, 2d (default) or 3d")
+                  ->transform(one_of({"2d", "3d"}));
+  auto* lab_d = sub->add_option("--d", opt->lab_d, "with --design: grain diameter of a lab-scale copy [m] (default: "
+                                                   "the case's d)");
+  auto* seeds = sub->add_option("--seeds", opt->seeds, "with --design: seeds (1 to 64, default 1)")
+                    ->transform(integer_in(1, 64));
+  auto* tuning = sub->add_option("--tuning-runs", opt->tuning_runs,
+                                 "with --design: at most this many runs correct the inlet state (1 to 10, default 3)")
+                     ->transform(integer_in(1, 10));
+  auto* tol = sub->add_option("--tolerance", opt->tolerance,
+                              "with --design: the achieved F and h/d within this fraction of the target (default 0.05)");
+  auto* format = sub->add_option("--format", opt->format, "with --design: text (default) or json")
+                     ->transform(one_of({"text", "json"}));
+  design->excludes(c), design->excludes(a), design->excludes(t), design->excludes(retry), design->excludes(index);
+  for (CLI::Option* o : {dim, lab_d, seeds, tuning, tol, format}) o->needs(design);
   sub->callback([opt]() {
+    if (!opt->design.empty()) {
+      if (!(opt->tolerance > 0 && opt->tolerance < 1))
+        throw InputError(fmt::format("--tolerance {}: out of range, expected 0 < tolerance < 1", opt->tolerance));
+      OutputClaims claims;
+      claims.directory(opt->results, "--results");
+      require_readable_file(opt->design, "--design");
+      DesignCase dc = read_case_file(opt->design);
+      DesignCheckOptions o;
+      o.dim = opt->dim == "3d" ? Dimension::three_d : Dimension::two_d;
+      if (opt->lab_d != 0) o.d_m = opt->lab_d;
+      o.seeds = opt->seeds, o.threads = opt->threads, o.tuning_runs = opt->tuning_runs;
+      o.state_tolerance = opt->tolerance;
+      o.fidelity = opt->fidelity == "index" ? "paper" : opt->fidelity;
+      o.work_dir = opt->results;
+      o.cache_dir = cache_directory();
+      o.log = [](const std::string& line) { fmt::print(stderr, "validate --design: {}\n", line); };
+      install_stop_signal_handlers();
+      const DesignCheckResult r = check_design(dc, opt->design, o);
+      write_file_atomically(std::filesystem::path(opt->results) / "design.json", r.to_json());
+      fmt::print("{}", opt->format == "json" ? r.to_json() : r.report());
+      if (opt->format != "json") fmt::print("runs in {}/ (run-K/, design.json)\n", opt->results);
+      if (r.seeds() == 0) throw NoJumpError(r.verdict);
+      return;
+    }
     ValidationRun run;
     OutputClaims claims;  // every output checked (and locked) before the work: a refusal prints no report
     if (opt->table.empty()) claims.directory(opt->results, "--results");

@@ -175,6 +175,12 @@ granjump_cli_test(simulate_inflow 0 "inflow: 26\\.95 kg/s entered over [0-9.]+ s
   --snapshots ${CMAKE_CURRENT_BINARY_DIR}/dem-inflow --flux-csv ${CMAKE_CURRENT_BINARY_DIR}/dem-inflow.csv)
 set_tests_properties(cli.simulate_inflow PROPERTIES
   ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data;GRANJUMP_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+# validate --design (issue 17 item 2): the engineer's case re-simulated; the inlet tuning brings F and h/d at the
+# toe within 5 % of the case's
+granjump_cli_test(validate_design 0 "\"within_tolerance\": true"
+  validate --design ${EX}/design-check-2d.toml --format json --results ${CMAKE_CURRENT_BINARY_DIR}/design-check)
+set_tests_properties(cli.validate_design PROPERTIES
+  ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data;GRANJUMP_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 
 # Validation and calibration (manuals/validation.md). synthetic-2d.csv: 30 cases drawn from the law with
 # alpha 30, beta 1.3, gamma 39 and lognormal scatter (tests/cli/validation/make_synthetic.py).

@@ -254,5 +254,13 @@ granjump_error_test(enum_bad_value 2 "--format: XML not in \\{text,brief,json\\}
 granjump_error_test(subcommand_typo 2 "A subcommand is required. did you mean sweep \\(for sweeep\\)" sweeep --spec x)
 granjump_error_test(export_inflow_scene 2 "has an \\[inflow\\] boundary, which the LAMMPS deck does not have"
   export --scene ${PROJECT_SOURCE_DIR}/examples/scenes/inflow-2d.toml --out ${CMAKE_CURRENT_BINARY_DIR}/export-inflow)
+granjump_error_test(validate_design_no_mu_b 2 "validate --design needs mu_b"
+  validate --design ${CMAKE_CURRENT_SOURCE_DIR}/bad-input/design-no-mu-b.toml --results ${CMAKE_CURRENT_BINARY_DIR}/design-x)
+granjump_error_test(validate_design_seeds 2 "--seeds: 0: out of range, expected an integer from 1 to 64"
+  validate --design ${PROJECT_SOURCE_DIR}/examples/design-check-2d.toml --seeds 0 --results ${CMAKE_CURRENT_BINARY_DIR}/design-y)
+granjump_error_test(validate_dim_needs_design 2 "--dim requires --design"
+  validate --dim 2d --all)
+granjump_error_test(validate_design_subcritical 2 "no standing jump to re-simulate"
+  validate --design ${CMAKE_CURRENT_SOURCE_DIR}/bad-input/design-subcritical.toml --results ${CMAKE_CURRENT_BINARY_DIR}/design-z)
 granjump_error_test(export_snapshots_periodic 2 "scene.kind 'periodic_chute': --snapshots belongs to standing_jump scenes"
   export --scene ${GJ_CHUTE} --snapshots 5 --out ${CMAKE_CURRENT_BINARY_DIR}/export-y)

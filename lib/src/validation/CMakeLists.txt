@@ -9,4 +9,5 @@ target_sources(granjump PRIVATE
   validate.cpp
   closure_check.cpp
   closure_calibration.cpp
+  design_check.cpp
   plot.cpp)
