@@ -6,6 +6,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string_view>
 #include <vector>
@@ -220,5 +221,15 @@ std::vector<std::string>& stored_argv() {
 void set_command_line(int argc, char** argv) { stored_argv().assign(argv, argv + argc); }
 
 std::string command_line() { return shell_command_line(stored_argv()); }
+
+void print_progress(const dem::Progress& p) {
+  if (p.steps_planned > 0)
+    fmt::print(stderr, "\r[{}] t = {:.2f} s, step {}/{}, {:.0f} steps/s, ETA {:.0f} s   ", p.phase, p.time_s,
+               p.steps_done, p.steps_planned, p.steps_per_second, p.eta_s < 0 ? 0.0 : p.eta_s);
+  else
+    fmt::print(stderr, "\r[{}] t = {:.2f} s, step {}, {:.0f} steps/s   ", p.phase, p.time_s, p.steps_done,
+               p.steps_per_second);
+  std::fflush(stderr);
+}
 
 }  // namespace granjump::cli

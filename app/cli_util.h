@@ -7,6 +7,8 @@
 #include <initializer_list>
 #include <string>
 
+#include "granjump/dem/simulate.h"
+
 namespace granjump::cli {
 
 // An integer flag in [lo, hi]: accepts digits or an exact integer in scientific notation (1e5), rewrites it
@@ -35,5 +37,8 @@ std::string did_you_mean(const CLI::App& app);
 // The command line as given (main sets it), shell-quoted, for "re-run with" messages.
 void set_command_line(int argc, char** argv);
 std::string command_line();
+
+// A DEM run's progress on one line of stderr (\r-rewritten): phase, simulated time, steps, steps/s, ETA.
+void print_progress(const dem::Progress& p);
 
 }  // namespace granjump::cli

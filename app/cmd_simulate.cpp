@@ -27,16 +27,6 @@ struct SimulateOptions {
   bool check = false, progress = false, no_progress = false;
 };
 
-void print_progress(const dem::Progress& p) {
-  if (p.steps_planned > 0)
-    fmt::print(stderr, "\r[{}] t = {:.2f} s, step {}/{}, {:.0f} steps/s, ETA {:.0f} s   ", p.phase, p.time_s,
-               p.steps_done, p.steps_planned, p.steps_per_second, p.eta_s < 0 ? 0.0 : p.eta_s);
-  else
-    fmt::print(stderr, "\r[{}] t = {:.2f} s, step {}, {:.0f} steps/s   ", p.phase, p.time_s, p.steps_done,
-               p.steps_per_second);
-  std::fflush(stderr);
-}
-
 }  // namespace
 
 void register_simulate(CLI::App& app) {

@@ -2,6 +2,9 @@
 // prints. Exit code 4 when a checked paper fact FAILs (documented in manuals/validation.md).
 #include <fmt/core.h>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -96,6 +99,23 @@ void register_validate(CLI::App& app) {
       o.work_dir = opt->results;
       o.cache_dir = cache_directory();
       o.log = [](const std::string& line) { fmt::print(stderr, "validate --design: {}\n", line); };
+      if (::isatty(STDERR_FILENO) != 0) {  // a progress line (the run's end, time < 0, ends it)
+        o.progress = [](const dem::Progress& p) {
+          if (p.time_s < 0)
+            fmt::print(stderr, "\n");
+          else
+            print_progress(p);
+        };
+      } else {  // a log: one line a minute
+        auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+        o.progress = [last](const dem::Progress& p) {
+          const auto now = std::chrono::steady_clock::now();
+          if (p.time_s < 0 || now - *last < std::chrono::seconds(60)) return;
+          *last = now;
+          fmt::print(stderr, "validate --design: [{}] t = {:.2f} s simulated, step {}, {:.0f} steps/s\n", p.phase,
+                     p.time_s, p.steps_done, p.steps_per_second);
+        };
+      }
       install_stop_signal_handlers();
       const DesignCheckResult r = check_design(dc, opt->design, o);
       write_file_atomically(std::filesystem::path(opt->results) / "design.json", r.to_json());

@@ -176,10 +176,14 @@ granjump_cli_test(simulate_inflow 0 "inflow: 26\\.95 kg/s entered over [0-9.]+ s
 set_tests_properties(cli.simulate_inflow PROPERTIES
   ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data;GRANJUMP_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 # validate --design (issue 17 item 2): the engineer's case re-simulated; the inlet tuning brings F and h/d at the
-# toe within 5 % of the case's
+# toe within 5 % of the case's (three runs here; a fourth allowed); under ASan (quickstart) the one-run variant
 granjump_cli_test(validate_design 0 "\"within_tolerance\": true"
-  validate --design ${EX}/design-check-2d.toml --format json --results ${CMAKE_CURRENT_BINARY_DIR}/design-check)
-set_tests_properties(cli.validate_design PROPERTIES
+  validate --design ${EX}/design-check-2d.toml --tuning-runs 4 --format json
+  --results ${CMAKE_CURRENT_BINARY_DIR}/design-check)
+granjump_cli_test(validate_design_one_run 0 "\"seeds\": 1"
+  validate --design ${EX}/design-check-2d.toml --tuning-runs 1 --format json
+  --results ${CMAKE_CURRENT_BINARY_DIR}/design-check-1)
+set_tests_properties(cli.validate_design cli.validate_design_one_run PROPERTIES
   ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data;GRANJUMP_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 
 # Validation and calibration (manuals/validation.md). synthetic-2d.csv: 30 cases drawn from the law with

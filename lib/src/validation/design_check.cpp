@@ -73,13 +73,21 @@ dem::Scene similarity_scene(const DesignCheckResult& R, const DesignInput& in, c
   s.grains.d_m = d;
   s.grains.rho_p = in.chain.rho_p_kg_m3;
   s.grains.mu = R.mu;
-  s.grains.E_pa = (R.sim_dim == Dimension::three_d ? 1.0e7 : 1.0e6) * lam;
+  // the paper's stiffness, unless a grain hitting the closed outlet at 1.2 x the inlet or target speed would
+  // overlap more than 0.3 d (the run stops at 0.5 d): then stiffer (u sqrt(m / k) = 0.3 d, k = E d / 2), and dt
+  // shorter as 1/sqrt(E)
+  const double E_paper = (R.sim_dim == Dimension::three_d ? 1.0e7 : 1.0e6) * lam;
+  const double u_hit = 1.2 * std::max(u_in, R.target_F * std::sqrt(gravity_m_s2 * std::cos(R.zeta_deg * pi / 180.0) *
+                                                                      R.target_h_over_d * d * R.phi));
+  const double m = in.chain.rho_p_kg_m3 * pi / 6.0 * d * d * d;
+  const double E_hit = 2.0 / d * m * u_hit * u_hit / (0.09 * d * d);
+  s.grains.E_pa = std::max(E_paper, E_hit);
   s.mu_b = R.mu_b;
   s.mu_w = 0.0;
   s.init.spacing_m = 1.175 * d, s.init.lowest_row_z_m = 0.75 * d, s.init.jitter_m = 0.0075 * d;
   s.init.velocity_sd_m_s = 0.05 * tscale;
   s.init.seed = static_cast<std::uint64_t>(seed);
-  s.run.dt_s = (R.sim_dim == Dimension::three_d ? 3e-5 : 3e-4) * tscale;
+  s.run.dt_s = (R.sim_dim == Dimension::three_d ? 3e-5 : 3e-4) * tscale * std::sqrt(E_paper / s.grains.E_pa);
   s.run.threads = threads;
   s.run.max_overlap_over_d = 0.5;
   s.inflow.enabled = true;
@@ -171,13 +179,16 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
     fs::remove_all(dir, ec);
     fs::create_directories(dir);
     const dem::Scene scene = similarity_scene(R, case_in, geo, h_in, u_in, seed, o.threads, o.fidelity, dir);
+    run.E_pa = scene.grains.E_pa, run.dt_s = scene.run.dt_s;
     dem::RunOptions ro;
     ro.threads = o.threads;
     ro.cache_dir = o.cache_dir;
-    say(fmt::format("run {} (seed {}{}): inlet h = {:.4g} m, u = {:.4g} m/s", run.index, seed,
-                    tuning ? ", inlet tuning" : "", h_in, u_in));
+    ro.progress = o.progress;
+    say(fmt::format("run {} (seed {}{}): inlet h = {:.4g} m, u = {:.4g} m/s; E = {:.4g} Pa, dt = {:.4g} s", run.index,
+                    seed, tuning ? ", inlet tuning" : "", h_in, u_in, run.E_pa, run.dt_s));
     const std::clock_t c0 = std::clock();
     const dem::StandingJumpResult sj = dem::run_standing_jump(scene, ro);
+    if (o.progress) o.progress(dem::Progress{-1.0});  // (the run is over: a negative time ends the line)
     run.cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     run.wall_s = sj.wall_s, run.grains_max = sj.grains_max, run.steps = sj.steps, run.simulated_s = sj.end_time_s;
     write_file_atomically(dir / "simulate.json", sj.to_json());
@@ -282,7 +293,7 @@ std::string DesignCheckResult::to_json() const {
     runs.push_back({{"run", r.index}, {"seed", r.seed}, {"tuning", r.tuning}, {"inlet_h_m", r.inlet_h_m},
                     {"inlet_u_m_s", r.inlet_u_m_s}, {"verdict", r.verdict}, {"measured", r.measured},
                     {"F", r.F}, {"h_m", r.h_m}, {"u_m_s", r.u_m_s}, {"phi", r.phi}, {"L_m", r.L_m}, {"h2_m", r.h2_m},
-                    {"cpu_s", r.cpu_s}, {"wall_s", r.wall_s}, {"grains_max", r.grains_max}, {"steps", r.steps},
+                    {"E_pa", r.E_pa}, {"dt_s", r.dt_s}, {"cpu_s", r.cpu_s}, {"wall_s", r.wall_s}, {"grains_max", r.grains_max}, {"steps", r.steps},
                     {"simulated_s", r.simulated_s}});
   j["runs"] = runs;
   j["verdict"] = verdict;

@@ -14,6 +14,7 @@
 
 #include "granjump/core/constants.h"
 #include "granjump/design/dam.h"
+#include "granjump/dem/simulate.h"
 
 namespace granjump {
 
@@ -28,6 +29,7 @@ struct DesignCheckOptions {
   std::filesystem::path work_dir;    // runs: work_dir/run-K/{scene.json,simulate.json,snapshots}
   std::filesystem::path cache_dir;   // the inflow templates (dem::RunOptions::cache_dir)
   std::function<void(const std::string&)> log;  // progress lines (may be empty)
+  dem::ProgressCallback progress;               // each DEM run's progress (may be empty)
 };
 
 // One simulated run of the similarity scene (sim scale).
@@ -35,6 +37,7 @@ struct DesignRun {
   int index = 0, seed = 1;
   bool tuning = false;           // a run of the inlet-state correction
   double inlet_h_m = 0, inlet_u_m_s = 0, inlet_phi = 0;
+  double E_pa = 0, dt_s = 0;     // the scene's stiffness and time step
   std::string verdict;           // the standing jump's verdict ("steady", ...) or why nothing was measured
   bool measured = false;
   double h_m = 0, u_m_s = 0, phi = 0, F = 0;  // the incoming state at the jump start
