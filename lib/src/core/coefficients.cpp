@@ -43,6 +43,15 @@ std::string required_string(const toml::table& t, const std::string& key, const 
   return *v;
 }
 
+// The two numbers of an array [lo, hi] (integers read as numbers), or nothing when the node is not one.
+std::optional<std::array<double, 2>> number_pair(const toml::node* node) {
+  const toml::array* a = node ? node->as_array() : nullptr;
+  if (!a || a->size() != 2) return std::nullopt;
+  const auto lo = (*a)[0].value<double>(), hi = (*a)[1].value<double>();
+  if (!lo || !hi) return std::nullopt;
+  return std::array<double, 2>{*lo, *hi};
+}
+
 // [domain]: each key an array [lo, hi] of finite numbers (hi may be inf), lo <= hi.
 CoefficientDomain read_domain(const toml::table& t, const fs::path& file) {
   CoefficientDomain d;
@@ -69,13 +78,11 @@ CoefficientDomain read_domain(const toml::table& t, const fs::path& file) {
           fmt::format("{}: unknown key 'domain.{}'; known: froude, h_over_d, phi, zeta_deg, mu_b, "
                       "length_over_h, source",
                       file.string(), k));
-    const toml::array* a = node.as_array();
-    const auto lo = a && a->size() == 2 ? (*a)[0].value<double>() : std::nullopt;
-    const auto hi = a && a->size() == 2 ? (*a)[1].value<double>() : std::nullopt;
-    if (!lo || !hi || !std::isfinite(*lo) || std::isnan(*hi) || !(*lo <= *hi))
+    const auto p = number_pair(&node);
+    if (!p || !std::isfinite((*p)[0]) || std::isnan((*p)[1]) || !((*p)[0] <= (*p)[1]))
       throw InputError(
           fmt::format("{}: key 'domain.{}' must be [lo, hi] with finite lo <= hi (hi may be inf)", file.string(), k));
-    d.*member = ValueRange{*lo, *hi, true};
+    d.*member = ValueRange{(*p)[0], (*p)[1], true};
   }
   return d;
 }
@@ -88,10 +95,10 @@ FidelityBias read_bias(const toml::table& b, const fs::path& file) {
     throw InputError(fmt::format("{}: key '{}quantity' = '{}'; expected 'gamma' (the bias of the fitted gamma)",
                                  file.string(), w, q));
   f.ratio = positive_number(b, "ratio", file);
-  const toml::array* iv = b["interval"].as_array();
-  if (!iv || iv->size() != 2 || !(*iv)[0].is_number() || !(*iv)[1].is_number())
+  const auto iv = number_pair(b.get("interval"));
+  if (!iv)
     throw InputError(fmt::format("{}: key '{}interval' must be an array of two numbers [lo, hi]", file.string(), w));
-  f.lo = *(*iv)[0].value<double>(), f.hi = *(*iv)[1].value<double>();
+  f.lo = (*iv)[0], f.hi = (*iv)[1];
   if (!(std::isfinite(f.lo) && std::isfinite(f.hi) && f.lo > 0 && f.lo <= f.ratio && f.ratio <= f.hi))
     throw InputError(fmt::format("{}: key '{}interval' = [{}, {}]: expected finite 0 < lo <= ratio ({}) <= hi",
                                  file.string(), w, f.lo, f.hi, f.ratio));
@@ -107,13 +114,11 @@ FidelityBias read_bias(const toml::table& b, const fs::path& file) {
 // [lo, hi] of finite numbers, lo <= value <= hi.
 std::array<double, 2> interval(const toml::table& t, const std::string& key, double value, const fs::path& file,
                                const std::string& where) {
-  const toml::array* a = t[key].as_array();
-  const auto lo = a && a->size() == 2 ? (*a)[0].value<double>() : std::nullopt;
-  const auto hi = a && a->size() == 2 ? (*a)[1].value<double>() : std::nullopt;
-  if (!lo || !hi || !std::isfinite(*lo) || !std::isfinite(*hi) || !(*lo <= value && value <= *hi))
+  const auto p = number_pair(t.get(key));
+  if (!p || !std::isfinite((*p)[0]) || !std::isfinite((*p)[1]) || !((*p)[0] <= value && value <= (*p)[1]))
     throw InputError(fmt::format("{}: key '{}{}' must be [lo, hi] of finite numbers with lo <= {} <= hi", file.string(),
                                  where, key, value));
-  return {*lo, *hi};
+  return *p;
 }
 
 const toml::table& subtable(const toml::table& t, const std::string& key, const fs::path& file,
