@@ -3,6 +3,7 @@
 "Inflow boundary against the reservoir").
 
     tests/bench/inflow_vs_reservoir.py GRANJUMP RUN [--seeds N] [CASE ...]
+    tests/bench/inflow_vs_reservoir.py --table RUN/summary.json     (the table of a finished run; no scipy needed)
 
 For each 2-D case of data/validation/index.toml (default: one at low, mid and high F): N seeds (init.seed 1..N) of its
 reservoir scene at paper fidelity on one thread (`granjump simulate`, then `granjump measure`); the mean of their
@@ -20,7 +21,6 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "peers"))
-from seed_stats import mse, no_nan, welch  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 DEFAULT = ["2d-z20-mb030-H15", "2d-z24-mb024-H10", "2d-z35-mb005-H10"]
@@ -70,10 +70,36 @@ def reservoir_seed(gj, case, seed, rdir):
     return rec
 
 
+def table(summary_file):
+    """The comparison table of a summary.json, one case per row."""
+    s = json.load(open(summary_file))
+    print(f"seeds per set-up: {s['seeds']}")
+    print("case | F reservoir | F inflow | L reservoir [m] | L inflow [m] | L difference (95 %) | h2 reservoir [m] | "
+          "h2 inflow [m] | h2 difference (95 %) | CPU per seed reservoir [s] | inflow [s] | ratio | with tuning")
+    for case, r in s["cases"].items():
+        L, h = r["L_difference"], r["h2_difference"]
+        print(f"{case} | {r['reservoir']['F'][0]:.3f} | {r['inflow']['F'][0]:.3f} | {L['mean_g']:.3f} | "
+              f"{L['mean_y']:.3f} | {100 * L['rel']:+.1f} % +- {100 * L['half']:.1f} % | {h['mean_g']:.3f} | "
+              f"{h['mean_y']:.3f} | {100 * h['rel']:+.1f} % +- {100 * h['half']:.1f} % | "
+              f"{r['reservoir']['cpu_s_per_seed']:.1f} | {r['inflow']['cpu_s_per_seed']:.1f} | {r['cpu_ratio']:.2f} | "
+              f"{r['cpu_ratio_with_tuning']:.2f}")
+        sp = r["inflow"]["time_split"]
+        n = len(sp)
+        print(f"{case} inflow time split, mean of {n} seeds [s]: template {sum(x['template_s'] for x in sp) / n:.2f}, "
+              f"transient {sum(x['transient_s'] for x in sp) / n:.2f}, steady window "
+              f"{sum(x['steady_window_s'] for x in sp) / n:.2f}; tuning runs {r['inflow']['tuning_runs']}")
+    for case, why in s.get("failed", {}).items():
+        print(f"{case}: {why}")
+
+
 def main():
     args = sys.argv[1:]
+    if len(args) == 2 and args[0] == "--table":
+        return table(args[1])
     if len(args) < 2:
         sys.exit(__doc__)
+    global mse, no_nan, welch
+    from seed_stats import mse, no_nan, welch  # noqa: E402  (scipy)
     gj, out = os.path.abspath(args[0]), os.path.abspath(args[1])
     seeds = 6
     if "--seeds" in args:
@@ -108,7 +134,9 @@ def main():
                                 "--format", "json", "--results", ddir], stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True, env=env)
             if r.returncode != 0:
-                print(f"{case}: validate --design failed: {r.stderr.strip()[-400:]}")
+                why = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"
+                summary.setdefault("failed", {})[case] = f"validate --design: {why}"
+                print(f"{case}: validate --design failed: {why}")
                 continue
             open(djson, "w").write(r.stdout)
         d = json.load(open(djson))

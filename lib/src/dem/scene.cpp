@@ -293,6 +293,65 @@ double chute_start_m(const Scene& s) {
   return s.inflow.enabled ? s.inflow.kinematic_length_over_d * s.grains.d_m : s.reservoir.width_m;
 }
 
+std::string scene_toml(const Scene& s) {
+  auto n = [](double v) { return fmt::format("{:.17g}", v); };
+  auto q = [](const std::string& v) {
+    std::string o = "\"";
+    for (char c : v) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    return o + "\"";
+  };
+  const auto& g = s.grains;
+  std::string o = fmt::format("# written by granjump (dem::scene_toml) from {}\n", s.source.string());
+  o += fmt::format("[scene]\nkind = {}\ndim = {}\nslope_deg = {}\nfidelity = \"paper\"\n\n", q(to_string(s.kind)),
+                   q(granjump::to_string(s.dim)), n(s.slope_deg));
+  o += fmt::format("[chute]\nlength_m = {}\nwidth_m = {}\n\n", n(s.chute_length_m), n(s.width_m));
+  o += fmt::format("[grains]\nd_m = {}\nsize_spread = {}\nrho_p = {}\nmu = {}\ne = {}\n{}kt_over_kn = {}\ndamping = {}\n\n",
+                   n(g.d_m), n(g.size_spread), n(g.rho_p), n(g.mu), n(g.e),
+                   g.kn_n_m > 0 ? fmt::format("kn_n_m = {}\n", n(g.kn_n_m)) : fmt::format("E_pa = {}\n", n(g.E_pa)),
+                   n(g.kt_over_kn), g.damping == GrainParameters::Damping::exact_e ? "\"exact_e\"" : "\"classic\"");
+  o += fmt::format("[base]\nmu_b = {}\n\n[walls]\nmu_w = {}\n\n", n(s.mu_b), n(s.mu_w));
+  const auto& i = s.init;
+  o += fmt::format("[init]\nlattice_columns = {}\nlattice_rows = {}\nlattice_columns_y = {}\nlattice_spacing_m = {}\n"
+                   "lowest_row_z_m = {}\njitter_m = {}\nvelocity_sd_m_s = {}\nseed = {}\n\n",
+                   i.columns, i.rows, i.columns_y, n(i.spacing_m), n(i.lowest_row_z_m), n(i.jitter_m),
+                   n(i.velocity_sd_m_s), i.seed);
+  const auto& r = s.run;
+  o += fmt::format("[run]\ndt_s = {}\nsettle_steps = {}\nsteps = {}\nthreads = {}\nskin_over_d = {}\n"
+                   "max_dt_over_contact_time = {}\nmax_overlap_over_d = {}\n\n",
+                   n(r.dt_s), r.settle_steps, r.steps, r.threads, n(r.skin_over_d), n(r.max_dt_over_contact_time),
+                   n(r.max_overlap_over_d));
+  if (s.kind == SceneKind::standing_jump) {
+    if (s.inflow.enabled) {
+      const auto& f = s.inflow;
+      o += fmt::format("[inflow]\nthickness_m = {}\nspeed_m_s = {}\npacking = {}\nkinematic_length_over_d = {}\n"
+                       "template_length_over_d = {}\ndevelopment_time_s = {}\n\n",
+                       n(f.thickness_m), n(f.speed_m_s), n(f.packing), n(f.kinematic_length_over_d),
+                       n(f.template_length_over_d), n(f.development_time_s));
+    } else {
+      o += fmt::format("[reservoir]\nwidth_m = {}\ngate_opening_m = {}\nfill_height_m = {}\n\n", n(s.reservoir.width_m),
+                       n(s.reservoir.gate_opening_m), n(s.reservoir.fill_height_m));
+    }
+    const auto& c = s.outlet;
+    o += fmt::format("[outlet]\nopen_at_fraction = {}\ninitial_opening_m = {}\nmax_opening_m = {}\n"
+                     "gain_position_per_s = {}\ngain_velocity = {}\ncontroller_interval_s = {}\nlowering = {}\n"
+                     "max_gate_speed_m_s = {}\njump_smoothing_s = {}\njump_velocity_samples = {}\nend_margin_over_d = {}\n\n",
+                     n(c.open_at_fraction), n(c.initial_opening_m), n(c.max_opening_m), n(c.gain_position_per_s),
+                     n(c.gain_velocity), n(c.controller_interval_s),
+                     c.lowering == OutletControl::Lowering::push ? "\"push\"" : "\"clear\"", n(c.max_gate_speed_m_s),
+                     n(c.jump_smoothing_s), c.jump_velocity_samples, n(c.end_margin_over_d));
+    const auto& t = s.steady;
+    o += fmt::format("[steady]\nflux_every_steps = {}\nflux_window = {}\nflux_tolerance = {}\ndrift_max_over_d = {}\n"
+                     "drift_window_s = {}\nlong_window_s = {}\nlong_tolerance = {}\nmax_time_s = {}\nbore_timeout_s = {}\n\n",
+                     t.flux_every_steps, t.flux_window, n(t.flux_tolerance), n(t.drift_max_over_d), n(t.drift_window_s),
+                     n(t.long_window_s), n(t.long_tolerance), n(t.max_time_s), n(t.bore_timeout_s));
+  }
+  const auto& u = s.output;
+  o += fmt::format("[output]\nsnapshots = {}\nsnapshot_interval_s = {}\n", u.snapshots, n(u.snapshot_interval_s));
+  if (!u.snapshot_dir.empty()) o += fmt::format("snapshot_dir = {}\n", q(u.snapshot_dir.string()));
+  if (!u.flux_csv.empty()) o += fmt::format("flux_csv = {}\n", q(u.flux_csv.string()));
+  return o;
+}
+
 bool is_fidelity_level(const std::string& level) {
   return level == "paper" || level == "medium" || level == "quick";
 }

@@ -180,6 +180,11 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
     fs::create_directories(dir);
     const dem::Scene scene = similarity_scene(R, case_in, geo, h_in, u_in, seed, o.threads, o.fidelity, dir);
     run.E_pa = scene.grains.E_pa, run.dt_s = scene.run.dt_s;
+    {  // the scene as a file: `granjump simulate --scene run-K/scene.toml` re-runs it (output paths relative to run-K/)
+      dem::Scene written = scene;
+      written.output.snapshot_dir = "snapshots", written.output.flux_csv = "flux.csv";
+      write_file_atomically(dir / "scene.toml", dem::scene_toml(written));
+    }
     dem::RunOptions ro;
     ro.threads = o.threads;
     ro.cache_dir = o.cache_dir;

@@ -110,5 +110,22 @@ TEST(DemInflow, EnteringMassFluxIsExactAndConserved) {
   fs::remove_all(cache);
 }
 
+TEST(DemScene, SceneTomlReadsBackToTheSameScene) {
+  // scene_toml (the scenes validate --design builds, written to run-K/scene.toml): load -> write -> load -> write
+  // gives the same text, for a periodic chute, a reservoir standing jump and an inflow one, 2-D and 3-D
+  auto body = [](const std::string& t) { return t.substr(t.find('\n') + 1); };  // (line 1 names the source)
+  for (const char* f : {"uniform-chute-2d.toml", "uniform-chute-3d.toml", "jump-2d-h10.toml", "inflow-2d.toml"}) {
+    const Scene a = load_scene(fs::path(GRANJUMP_SOURCE_DIR) / "examples/scenes" / f);
+    const std::string ta = scene_toml(a);
+    const fs::path p = fs::temp_directory_path() / (std::string("granjump-roundtrip-") + f);
+    std::ofstream(p) << ta;
+    const Scene b = load_scene(p);
+    EXPECT_EQ(body(scene_toml(b)), body(ta)) << f;
+    EXPECT_EQ(b.grains.E_pa, a.grains.E_pa) << f;
+    EXPECT_EQ(b.inflow.enabled, a.inflow.enabled) << f;
+    EXPECT_EQ(b.run.dt_s, a.run.dt_s) << f;
+  }
+}
+
 }  // namespace
 }  // namespace granjump::dem

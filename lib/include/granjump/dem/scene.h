@@ -159,6 +159,11 @@ Scene load_scene(const std::filesystem::path& file);
 // The same, with `fidelity` applied instead of the file's [scene] fidelity (--fidelity).
 Scene load_scene(const std::filesystem::path& file, const std::string& fidelity);
 
+// The scene as a scene file that load_scene reads back to the same Scene (every key written, numbers in full,
+// "%.17g"; fidelity "paper", since the levels' reductions are already in the values). For runs built in code
+// (validate --design), so each can be re-run with `granjump simulate --scene`.
+std::string scene_toml(const Scene& scene);
+
 // Named fidelity levels: "paper" (no change), "medium", "quick" (small enough for CI). Each is a set of
 // reductions listed in manuals/dem.md. Throws InputError for an unknown name.
 void apply_fidelity(Scene& scene, const std::string& level);

@@ -26,7 +26,7 @@ struct DesignCheckOptions {
   int tuning_runs = 3;               // at most this many runs correct the inlet state
   double state_tolerance = 0.05;     // target F and h/d at the toe within this (relative)
   std::string fidelity = "paper";
-  std::filesystem::path work_dir;    // runs: work_dir/run-K/{scene.json,simulate.json,snapshots}
+  std::filesystem::path work_dir;    // runs: work_dir/run-K/{scene.toml,simulate.json,measure.json,flux.csv,snapshots}
   std::filesystem::path cache_dir;   // the inflow templates (dem::RunOptions::cache_dir)
   std::function<void(const std::string&)> log;  // progress lines (may be empty)
   dem::ProgressCallback progress;               // each DEM run's progress (may be empty)
