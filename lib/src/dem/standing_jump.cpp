@@ -573,10 +573,11 @@ struct JumpRun {
       R.inflow.template_wall_s = feed->tpl.wall_s;
       R.inflow.template_cached = feed->tpl.cached;
       R.inflow.target_kg_s = feed->tpl.mass_per_length * feed->u;
-      // feed-forward: the gate opening that passes the inflow at critical speed, h F^(2/3) (the free overfall's
-      // critical depth (q^2/g cos zeta)^(1/3) of the flux h u)
+      // feed-forward: gate_feed_forward x the opening that passes the inflow at critical speed, h F^(2/3) (the
+      // free overfall's critical depth (q^2/g cos zeta)^(1/3) of the flux h u)
       const double F = feed->u / std::sqrt(gravity_m_s2 * s.inflow.thickness_m * cos_z);
-      R.inflow.gate_feed_forward_m = std::min(oc.max_opening_m, s.inflow.thickness_m * std::cbrt(F * F));
+      R.inflow.gate_feed_forward_m =
+          std::min(oc.max_opening_m, s.inflow.gate_feed_forward * s.inflow.thickness_m * std::cbrt(F * F));
     }
   }
 

@@ -95,7 +95,13 @@ dem::Scene similarity_scene(const DesignCheckResult& R, const DesignInput& in, c
   s.outlet.open_at_fraction = (geo.x_target - geo.x_kinematic) / (geo.x_out - geo.x_kinematic);
   s.outlet.max_opening_m = std::max(0.8 * lam, 3.0 * R.predicted_h2_m / R.scale);
   s.outlet.gain_position_per_s = 2.0 / tscale, s.outlet.gain_velocity = 4.0;
-  s.outlet.controller_interval_s = 0.09 * tscale, s.outlet.max_gate_speed_m_s = 0.2 * tscale;
+  // the gate's first opening: the steady opening of the committed 2-D reservoir cases over the critical depth
+  // h F^(2/3), 0.9405 - 0.2285 ln F (rms 0.058, 42 cases, F 1.39-7.58; data/validation/results/calibration/
+  // gate_feedforward.py), within the range they span; its speed limit grows with the flow's thickness beyond 10 d
+  const double r_open = std::clamp(0.9405 - 0.2285 * std::log(R.target_F), 0.363, 0.959);
+  s.inflow.gate_feed_forward = r_open;
+  s.outlet.controller_interval_s = 0.09 * tscale;
+  s.outlet.max_gate_speed_m_s = 0.2 * tscale * std::max(1.0, R.target_h_over_d / 10.0);
   s.outlet.jump_smoothing_s = 0.3 * tscale;
   const double length_factor = std::max(1.0, geo.x_out / (150.0 * d));  // the reservoir cases' chute: 150 d
   s.steady.drift_window_s *= tscale, s.steady.long_window_s *= tscale;
@@ -224,15 +230,23 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
     return r.measured && std::fabs(r.F / R.target_F - 1) <= o.state_tolerance &&
            std::fabs(r.h_m / h_t - 1) <= o.state_tolerance;
   };
-  // inlet tuning on seed 1: the flow accelerates (or slows) over the development length by about the same
-  // change of u^2 whatever it enters with, and carries the entered flux phi h u to the toe
+  // inlet tuning on seed 1. The entered flux phi h u reaches the toe, so the flux is corrected by the measured
+  // ratio of target to toe flux; the speed first by the shortfall of u^2 at the toe, halved (the flow gains about
+  // the same u^2 over the development length whatever it enters with, and at a fixed flux F grows as u^1.5, so
+  // the full step overshoots), then by the secant of F against the inlet speed through the last two runs
   DesignRun last;
+  double u_prev = 0, F_prev = 0;
   for (int k = 0; k < o.tuning_runs; ++k) {
     last = run_once(1, true);
     if (!last.measured || within(last) || k + 1 == o.tuning_runs) break;
-    const double u2 = u_in * u_in + (u_t * u_t - last.u_m_s * last.u_m_s);
-    const double u_new = std::sqrt(std::max(u2, 0.09 * u_t * u_t));
+    double u_new = 0;
+    if (k > 0 && std::fabs(last.F - F_prev) > 1e-3 * R.target_F)
+      u_new = u_in + (R.target_F - last.F) * (u_in - u_prev) / (last.F - F_prev);
+    else
+      u_new = std::sqrt(std::max(u_in * u_in + 0.5 * (u_t * u_t - last.u_m_s * last.u_m_s), 0.09 * u_t * u_t));
+    u_new = std::clamp(u_new, 0.7 * u_in, 1.3 * u_in);
     const double q_ratio = (R.phi * h_t * u_t) / (last.phi * last.h_m * last.u_m_s);
+    u_prev = u_in, F_prev = last.F;
     h_in = std::clamp(h_in * u_in / u_new * q_ratio, 0.5 * h_t, 2.0 * h_t);
     u_in = u_new;
   }

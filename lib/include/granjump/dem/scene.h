@@ -14,7 +14,8 @@
 //               max_overlap_over_d
 //   [reservoir] width_m, gate_opening_m (H), fill_height_m           (standing_jump)
 //   [inflow]    thickness_m, speed_m_s, packing, kinematic_length_over_d, template_length_over_d,
-//               development_time_s     (standing_jump without a reservoir: a developed flow enters at x = 0)
+//               development_time_s, gate_feed_forward
+//                                      (standing_jump without a reservoir: a developed flow enters at x = 0)
 //   [outlet]    open_at_fraction, initial_opening_m, max_opening_m, gain_position_per_s,
 //               gain_velocity, controller_interval_s, lowering, max_gate_speed_m_s, jump_smoothing_s,
 //               jump_velocity_samples, end_margin_over_d                 (standing_jump)
@@ -92,6 +93,7 @@ struct Inflow {
   double kinematic_length_over_d = 4.0;  // [d]
   double template_length_over_d = 40.0;  // [d]
   double development_time_s = 2.0;       // [s]
+  double gate_feed_forward = 1.0;        // the outlet's first opening: this x the critical depth h F^(2/3)
 };
 
 struct OutletControl {
