@@ -12,7 +12,7 @@ granjump_unit_test(dem_test dem/engine_test.cpp dem/scene_test.cpp dem/dem_threa
 target_link_libraries(dem_test PRIVATE OpenMP::OpenMP_CXX)  # dem_threads_test: a nested region (a team smaller than asked)
 granjump_unit_test(validation_test validation/results_table_test.cpp validation/calibration_test.cpp
   validation/paper_facts_test.cpp validation/case_set_test.cpp validation/closure_check_test.cpp
-  validation/closure_calibration_test.cpp)
+  validation/closure_calibration_test.cpp validation/design_check_test.cpp)
 granjump_unit_test(measure_test measure/coarse_grain_test.cpp measure/signal_test.cpp measure/measure_test.cpp
   measure/budget_test.cpp)
 granjump_unit_test(export_test export/lammps_deck_test.cpp export/lammps_standing_jump_test.cpp

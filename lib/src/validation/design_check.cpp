@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>
+#include <gsl/gsl_statistics_double.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,22 +25,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double paper_d_m = 0.04;  // the paper's grains (sec. 2.1): the scene's stiffness and time step are scaled from it
-
-MeanInterval mean_interval(const std::vector<double>& v) {
-  MeanInterval m;
-  m.n = static_cast<int>(v.size());
-  if (v.empty()) return m;
-  for (double x : v) m.mean += x;
-  m.mean /= m.n;
-  m.lo = m.hi = m.mean;
-  if (m.n > 1) {
-    double ss = 0;
-    for (double x : v) ss += (x - m.mean) * (x - m.mean);
-    const double half = gsl_cdf_tdist_Pinv(0.975, m.n - 1.0) * std::sqrt(ss / (m.n - 1.0) / m.n);
-    m.lo = m.mean - half, m.hi = m.mean + half;
-  }
-  return m;
-}
 
 // size's answer for the case in dimension `dim` (its coefficient set for that dimension), optionally at another
 // incoming state (h [m], u [m/s], phi)
@@ -117,6 +102,19 @@ dem::Scene similarity_scene(const DesignCheckResult& R, const DesignInput& in, c
 nlohmann::json interval_json(const MeanInterval& m) { return {{"mean", m.mean}, {"lo", m.lo}, {"hi", m.hi}, {"n", m.n}}; }
 
 }  // namespace
+
+MeanInterval mean_interval(const std::vector<double>& v) {
+  MeanInterval m;
+  m.n = static_cast<int>(v.size());
+  if (v.empty()) return m;
+  m.mean = m.lo = m.hi = gsl_stats_mean(v.data(), 1, v.size());
+  if (m.n > 1) {
+    const double half = gsl_cdf_tdist_Pinv(0.975, m.n - 1.0) * gsl_stats_sd_m(v.data(), 1, v.size(), m.mean) /
+                        std::sqrt(static_cast<double>(m.n));
+    m.lo = m.mean - half, m.hi = m.mean + half;
+  }
+  return m;
+}
 
 DesignCheckResult check_design(const DesignCase& design, const std::string& case_file, const DesignCheckOptions& o) {
   auto say = [&](const std::string& line) {

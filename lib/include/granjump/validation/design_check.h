@@ -52,6 +52,8 @@ struct MeanInterval {
   double mean = 0, lo = 0, hi = 0;  // 95 % Student interval of the mean (lo = hi = mean for one value)
   int n = 0;
 };
+// The mean of the values and its 95 % Student interval (GSL).
+MeanInterval mean_interval(const std::vector<double>& values);
 
 struct DesignCheckResult {
   std::string case_file;
