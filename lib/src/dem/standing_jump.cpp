@@ -188,7 +188,6 @@ void refill_reservoir(Engine& eng, const Scene& s, const RefillSlots& slots, std
         }
 }
 
-
 // ---- inflow boundary (scenes with [inflow]) -------------------------------------------------------------
 // The developed-flow template: a periodic chute of template_length_over_d d at the scene's slope, base, walls and
 // grains, holding phi h L_t of grain area (2-D) or volume (3-D, over the scene's width), started at u and run for
@@ -244,9 +243,9 @@ FlowTemplate developed_flow(const Scene& s, const std::filesystem::path& cache_d
   ts.init.columns = nx;
   ts.init.columns_y = three ? std::max(1, static_cast<int>(std::floor(s.width_m / sp + 1e-9))) : 1;
   const double spread2 = s.grains.size_spread * s.grains.size_spread;
+  auto grain_measure = [three](double r) { return three ? 4.0 / 3.0 * pi * r * r * r : pi * r * r; };  // [m^3], [m^2]
   // grains needed: phi h L_t [x width] over the mean grain area (2-D) or volume (3-D); radii r (1 + s U), U in [-1, 1]
-  const double per_grain = three ? 4.0 / 3.0 * pi * r_mean * r_mean * r_mean * (1.0 + spread2)
-                                 : pi * r_mean * r_mean * (1.0 + spread2 / 3.0);
+  const double per_grain = grain_measure(r_mean) * (three ? 1.0 + spread2 : 1.0 + spread2 / 3.0);
   const double target = in.packing * in.thickness_m * T.length_m * (three ? s.width_m : 1.0);
   const double per_row = static_cast<double>(ts.init.columns) * ts.init.columns_y;
   ts.init.rows = static_cast<int>(std::ceil(1.25 * target / per_grain / per_row)) + 1;
@@ -256,7 +255,7 @@ FlowTemplate developed_flow(const Scene& s, const std::filesystem::path& cache_d
   double filled = 0;
   for (std::size_t i = 0; i < lattice.size() && filled < target; ++i) {  // lowest rows first
     const double r = lattice.r[i];
-    filled += three ? 4.0 / 3.0 * pi * r * r * r : pi * r * r;
+    filled += grain_measure(r);
     g.push_back(lattice.id[i], r, lattice.x[i], lattice.y[i], lattice.z[i], lattice.vx[i] + in.speed_m_s,
                 lattice.vy[i], lattice.vz[i]);
   }
@@ -543,20 +542,15 @@ struct JumpRun {
   }
   static Engine make_engine(const Scene& s, std::int64_t& next_id) {
     EngineConfig cfg = EngineConfig::from_scene(s);
-    if (s.inflow.enabled) {  // an empty chute: back wall at x = 0, outlet gate (closed)
-      cfg.z_lost_m = 20.0 * s.inflow.thickness_m + 100.0 * s.grains.d_m;
-      GrainState none;
-      none.dim = s.dim;
-      Engine eng(cfg, std::move(none));
-      eng.set_plates({{0.0, 0.0}, {s.chute_length_m, 0.0}});
-      return eng;
-    }
-    cfg.z_lost_m = s.reservoir.fill_height_m + 100.0 * s.grains.d_m;
-    GrainState g0 = reservoir_grains(s);
+    cfg.z_lost_m = (s.inflow.enabled ? 20.0 * s.inflow.thickness_m : s.reservoir.fill_height_m) + 100.0 * s.grains.d_m;
+    GrainState g0 = initial_grains(s);  // the reservoir fill; an inflow's chute starts empty
     next_id = static_cast<std::int64_t>(g0.size());
     Engine eng(cfg, std::move(g0));
-    // plates: 0 back wall, 1 reservoir gate (closed), 2 outlet gate (closed)
-    eng.set_plates({{0.0, 0.0}, {s.reservoir.width_m, 0.0}, {s.chute_length_m, 0.0}});
+    // plates: 0 back wall, 1 reservoir gate (closed), 2 outlet gate (closed); an inflow: back wall, outlet gate
+    if (s.inflow.enabled)
+      eng.set_plates({{0.0, 0.0}, {s.chute_length_m, 0.0}});
+    else
+      eng.set_plates({{0.0, 0.0}, {s.reservoir.width_m, 0.0}, {s.chute_length_m, 0.0}});
     return eng;
   }
 

@@ -11,6 +11,7 @@
 #include "granjump/dem/grains.h"
 #include "granjump/dem/scene.h"
 #include "granjump/dem/standing_jump.h"
+#include "scene_files.h"
 
 namespace granjump::dem {
 namespace {
@@ -21,14 +22,7 @@ constexpr double kPi = 3.14159265358979323846;
 const fs::path example = fs::path(GRANJUMP_SOURCE_DIR) / "examples/scenes/inflow-2d.toml";
 
 std::string message_of(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("granjump-inflow-" + name);
-  std::ofstream(p) << text;
-  try {
-    (void)load_scene(p);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::message_of(testing::write_temp("inflow-" + name, text));
 }
 
 TEST(DemInflow, SceneKeysAreCheckedAndNameTheirRange) {

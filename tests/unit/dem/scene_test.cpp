@@ -9,6 +9,7 @@
 #include "granjump/dem/grains.h"
 #include "granjump/dem/scene.h"
 #include "granjump/dem/simulate.h"
+#include "scene_files.h"
 
 namespace granjump::dem {
 namespace {
@@ -17,20 +18,8 @@ namespace fs = std::filesystem;
 
 const fs::path scenes = fs::path(GRANJUMP_SOURCE_DIR) / "examples" / "scenes";
 
-fs::path write_temp(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("granjump-dem-" + name);
-  std::ofstream(p) << text;
-  return p;
-}
-
-std::string message_of(const fs::path& p) {
-  try {
-    (void)load_scene(p);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::message_of;
+using testing::write_temp;
 
 TEST(DemScene, BenchmarkSceneHasTheIssuesValues) {
   const Scene s = load_scene(scenes / "uniform-chute-2d.toml");
