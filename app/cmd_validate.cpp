@@ -35,6 +35,7 @@ struct ValidateCliOptions {
   double lab_d = 0;
   int seeds = 1, tuning_runs = 3;
   double tolerance = 0.05;
+  bool plan = false;
 };
 
 }  // namespace
@@ -78,10 +79,13 @@ void register_validate(CLI::App& app) {
                      ->transform(integer_in(1, 10));
   auto* tol = sub->add_option("--tolerance", opt->tolerance,
                               "with --design: the achieved F and h/d within this fraction of the target (default 0.05)");
+  auto* plan = sub->add_flag("--plan", opt->plan,
+                             "with --design: write the first run's scene (run-1/scene.toml) and print its size, "
+                             "contacts and steady-state test; simulate nothing");
   auto* format = sub->add_option("--format", opt->format, "with --design: text (default) or json")
                      ->transform(one_of({"text", "json"}));
   design->excludes(c), design->excludes(a), design->excludes(t), design->excludes(retry), design->excludes(index);
-  for (CLI::Option* o : {dim, lab_d, seeds, tuning, tol, format}) o->needs(design);
+  for (CLI::Option* o : {dim, lab_d, seeds, tuning, tol, format, plan}) o->needs(design);
   sub->callback([opt]() {
     if (!opt->design.empty()) {
       if (!(opt->tolerance > 0 && opt->tolerance < 1))
@@ -95,6 +99,7 @@ void register_validate(CLI::App& app) {
       if (opt->lab_d != 0) o.d_m = opt->lab_d;
       o.seeds = opt->seeds, o.threads = opt->threads, o.tuning_runs = opt->tuning_runs;
       o.state_tolerance = opt->tolerance;
+      o.plan_only = opt->plan;
       o.fidelity = opt->fidelity == "index" ? "paper" : opt->fidelity;
       o.work_dir = opt->results;
       o.cache_dir = cache_directory();
@@ -121,7 +126,7 @@ void register_validate(CLI::App& app) {
       write_file_atomically(std::filesystem::path(opt->results) / "design.json", r.to_json());
       fmt::print("{}", opt->format == "json" ? r.to_json() : r.report());
       if (opt->format != "json") fmt::print("runs in {}/ (run-K/, design.json)\n", opt->results);
-      if (r.seeds() == 0) throw NoJumpError(r.verdict);
+      if (r.seeds() == 0 && !r.plan_only) throw NoJumpError(r.verdict);
       return;
     }
     ValidationRun run;

@@ -89,8 +89,13 @@ dem::Scene similarity_scene(const DesignCheckResult& R, const DesignInput& in, c
   s.outlet.max_gate_speed_m_s = 0.2 * tscale * std::max(1.0, R.target_h_over_d / 10.0);
   s.outlet.jump_smoothing_s = 0.3 * tscale;
   const double length_factor = std::max(1.0, geo.x_out / (150.0 * d));  // the reservoir cases' chute: 150 d
-  s.steady.drift_window_s *= tscale, s.steady.long_window_s *= tscale;
-  s.steady.max_time_s = 40.0 * tscale * length_factor, s.steady.bore_timeout_s = 20.0 * tscale * length_factor;
+  // the strict test in the flow's own scale beyond the committed cases' toe h/d (median 9.2, up to 12.7): a
+  // flow of h > 10 d wanders by a fixed fraction of h, not of d, over a time ~ sqrt(h / g) (Froude similarity)
+  const double flow_scale = std::max(1.0, R.target_h_over_d / 10.0), flow_time = std::sqrt(flow_scale);
+  s.steady.drift_max_over_d *= flow_scale;
+  s.steady.drift_window_s *= tscale * flow_time, s.steady.long_window_s *= tscale * flow_time;
+  s.steady.max_time_s = 40.0 * tscale * flow_time * length_factor;
+  s.steady.bore_timeout_s = 20.0 * tscale * flow_time * length_factor;
   s.output.snapshot_dir = dir / "snapshots";
   s.output.snapshots = 10;
   s.output.snapshot_interval_s = 0.3 * tscale;
@@ -174,6 +179,31 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
 
   fs::create_directories(o.work_dir);
   double h_in = h_t, u_in = u_t;
+  {  // the plan: the first run's scene and the grains it will hold at the steady state
+    const dem::Scene first = similarity_scene(R, case_in, geo, h_in, u_in, 1, o.threads, o.fidelity, o.work_dir);
+    auto& P = R.plan;
+    P.E_pa = first.grains.E_pa, P.dt_s = first.run.dt_s;
+    P.drift_max_m = first.steady.drift_max_over_d * d, P.window_s = first.steady.drift_window_s;
+    P.max_time_s = first.steady.max_time_s, P.max_steps = first.steady.max_time_s / first.run.dt_s;
+    const bool three = R.sim_dim == Dimension::three_d;
+    const double r = 0.5 * d, s2 = first.grains.size_spread * first.grains.size_spread;
+    const double grain = three ? 4.0 / 3.0 * pi * r * r * r * (1.0 + s2) : pi * r * r * (1.0 + s2 / 3.0);  // [m^3], [m^2]
+    const double held = h_t * (geo.x_target - geo.x_kinematic) + h2_p * (geo.x_out - geo.x_target);
+    P.grains_lower_bound = R.phi * held * (three ? first.width_m : 1.0) / grain;
+  }
+  say(fmt::format("plan: at least {:.0f} grains, E = {:.4g} Pa, dt = {:.4g} s, strict steady test: drift < {:.3g} m over "
+                  "{:.3g} s, at most {:.3g} s ({:.3g} steps) after the outlet opens", R.plan.grains_lower_bound,
+                  R.plan.E_pa, R.plan.dt_s, R.plan.drift_max_m, R.plan.window_s, R.plan.max_time_s, R.plan.max_steps));
+  if (o.plan_only) {
+    R.plan_only = true;
+    const fs::path dir = o.work_dir / "run-1";
+    fs::create_directories(dir);
+    dem::Scene written = similarity_scene(R, case_in, geo, h_in, u_in, 1, o.threads, o.fidelity, dir);
+    written.output.snapshot_dir = "snapshots", written.output.flux_csv = "flux.csv";
+    write_file_atomically(dir / "scene.toml", dem::scene_toml(written));
+    R.verdict = "plan only: nothing simulated (the first run's scene is run-1/scene.toml)";
+    return R;
+  }
   auto run_once = [&](int seed, bool tuning) {
     DesignRun run;
     run.index = static_cast<int>(R.runs.size()) + 1, run.seed = seed, run.tuning = tuning;
@@ -197,7 +227,11 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
                     seed, tuning ? ", inlet tuning" : "", h_in, u_in, run.E_pa, run.dt_s));
     const std::clock_t c0 = std::clock();
     const dem::StandingJumpResult sj = dem::run_standing_jump(scene, ro);
-    if (o.progress) o.progress(dem::Progress{-1.0});  // (the run is over: a negative time ends the line)
+    if (o.progress) {  // (the run is over: a negative time ends the line)
+      dem::Progress end;
+      end.time_s = -1.0;
+      o.progress(end);
+    }
     run.cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     run.wall_s = sj.wall_s, run.grains_max = sj.grains_max, run.steps = sj.steps, run.simulated_s = sj.end_time_s;
     write_file_atomically(dir / "simulate.json", sj.to_json());
@@ -296,6 +330,13 @@ std::string DesignCheckResult::to_json() const {
   j["target"] = {{"F", target_F}, {"h_over_d", target_h_over_d}, {"phi", phi}, {"zeta_deg", zeta_deg},
                  {"mu_b", mu_b}, {"mu", mu}, {"tolerance", state_tolerance}};
   j["scene"] = {{"chute_length_m", chute_length_m}, {"jump_target_x_m", jump_target_x_m}};
+  j["plan"] = {{"E_pa", plan.E_pa}, {"dt_s", plan.dt_s}, {"strict_drift_max_m", plan.drift_max_m},
+               {"strict_window_s", plan.window_s}, {"max_time_s", plan.max_time_s},
+               {"grains_lower_bound", plan.grains_lower_bound}, {"max_steps", plan.max_steps}, {"plan_only", plan_only}};
+  if (plan_only) {
+    j["verdict"] = verdict;
+    return j.dump(2) + "\n";
+  }
   j["achieved"] = {{"F", achieved_F.mean}, {"h_over_d", achieved_h_over_d.mean}, {"F_interval", interval_json(achieved_F)},
                    {"h_over_d_interval", interval_json(achieved_h_over_d)}, {"within_tolerance", state_within_tolerance}};
   j["measured"] = {{"L_m", measured_L_m.mean}, {"h2_m", measured_h2_m.mean}, {"L_interval", interval_json(measured_L_m)},
@@ -326,8 +367,16 @@ std::string DesignCheckResult::report() const {
                    scale != 1 ? fmt::format(", lengths x {:.4g} to the case's d = {:.4g} m", scale, d_case_m) : "");
   o += fmt::format("Target at the jump toe: F = {:.4f}, h/d = {:.3f}, phi = {:.3f}, zeta = {:.4g} deg, mu_b = {:.4g}, "
                    "mu = {:.4g}\n", target_F, target_h_over_d, phi, zeta_deg, mu_b, mu);
-  o += fmt::format("Similarity scene: inflow boundary, chute {:.3f} m, jump held at x = {:.3f} m (simulated scale)\n\n",
+  o += fmt::format("Similarity scene: inflow boundary, chute {:.3f} m, jump held at x = {:.3f} m (simulated scale)\n",
                    chute_length_m, jump_target_x_m);
+  o += fmt::format("  at least {:.0f} grains (the deposit behind the jump holds more); E = {:.4g} Pa, dt = {:.4g} s; strict steady test: drift < {:.3g} m over "
+                   "{:.3g} s; at most {:.3g} s ({:.3g} steps) after the outlet opens\n\n", plan.grains_lower_bound,
+                   plan.E_pa, plan.dt_s, plan.drift_max_m, plan.window_s, plan.max_time_s, plan.max_steps);
+  if (plan_only) {
+    o += fmt::format("Predicted by size ({}, case scale): L = {:.4g} m [{:.4g}, {:.4g}] (95 %), h2 = {:.4g} m\n",
+                     granjump::to_string(sim_dim), predicted_L_m, predicted_L_lo_m, predicted_L_hi_m, predicted_h2_m);
+    return o + fmt::format("\n{}\n", verdict);
+  }
   o += "Runs (simulated scale)\n";
   o += "  run seed  inlet h [m]  inlet u [m/s]       F     h/d    L [m]   h2 [m]  CPU [s]  result\n";
   for (const auto& r : runs)

@@ -25,6 +25,7 @@ struct DesignCheckOptions {
   int threads = 1;                   // the DEM's threads per run
   int tuning_runs = 3;               // at most this many runs correct the inlet state
   double state_tolerance = 0.05;     // target F and h/d at the toe within this (relative)
+  bool plan_only = false;            // build and write the first run's scene, estimate its size, run nothing
   std::string fidelity = "paper";
   std::filesystem::path work_dir;    // runs: work_dir/run-K/{scene.toml,simulate.json,measure.json,flux.csv,snapshots}
   std::filesystem::path cache_dir;   // the inflow templates (dem::RunOptions::cache_dir)
@@ -62,6 +63,15 @@ struct DesignCheckResult {
   // targets (the case's dimensionless numbers)
   double target_F = 0, target_h_over_d = 0, phi = 0, zeta_deg = 0, mu_b = 0, mu = 0;
   double chute_length_m = 0, jump_target_x_m = 0;  // the similarity scene (sim scale)
+  // the first run's scene: contacts, the strict steady test in the flow's scale, the grains it will hold
+  struct Plan {
+    double E_pa = 0, dt_s = 0, drift_max_m = 0, window_s = 0, max_time_s = 0;
+    // phi x (h upstream of the held jump, h2 downstream) / the mean grain's area or volume: a lower bound (the
+    // deposit is denser than phi and rises towards the outlet gate; runs held 2-3.4 x this)
+    double grains_lower_bound = 0;
+    double max_steps = 0;        // max_time_s / dt_s after the outlet opens
+  } plan;
+  bool plan_only = false;
   // size's predictions in the simulated dimension, case scale; L's 95 % interval from the set's gamma uncertainty
   double predicted_L_m = 0, predicted_L_lo_m = 0, predicted_L_hi_m = 0, predicted_h2_m = 0;
   std::string coefficients, closure;             // the set and the closure (with its measured h2 error)
