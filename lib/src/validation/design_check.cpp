@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <fstream>
+#include <iterator>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "granjump/core/coefficients.h"
@@ -102,6 +105,36 @@ dem::Scene similarity_scene(const DesignCheckResult& R, const DesignInput& in, c
   s.output.flux_csv = dir / "flux.csv";
   dem::apply_fidelity(s, fidelity);
   return s;
+}
+
+nlohmann::json run_json(const DesignRun& r) {
+  return {{"run", r.index}, {"seed", r.seed}, {"tuning", r.tuning}, {"inlet_h_m", r.inlet_h_m},
+          {"inlet_u_m_s", r.inlet_u_m_s}, {"inlet_phi", r.inlet_phi}, {"verdict", r.verdict}, {"measured", r.measured},
+          {"F", r.F}, {"h_m", r.h_m}, {"u_m_s", r.u_m_s}, {"phi", r.phi}, {"L_m", r.L_m}, {"h2_m", r.h2_m},
+          {"E_pa", r.E_pa}, {"dt_s", r.dt_s}, {"cpu_s", r.cpu_s}, {"wall_s", r.wall_s}, {"grains_max", r.grains_max},
+          {"steps", r.steps}, {"simulated_s", r.simulated_s}};
+}
+
+// A run of an earlier invocation: its scene.toml is this scene's text and its run.json (written last) exists.
+std::optional<DesignRun> finished_run(const fs::path& dir, const std::string& scene_text) {
+  std::ifstream sf(dir / "scene.toml", std::ios::binary), rf(dir / "run.json");
+  if (!sf || !rf) return std::nullopt;
+  const std::string old((std::istreambuf_iterator<char>(sf)), std::istreambuf_iterator<char>());
+  if (old != scene_text) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(rf);
+    DesignRun r;
+    r.index = j.at("run"), r.seed = j.at("seed"), r.tuning = j.at("tuning");
+    r.inlet_h_m = j.at("inlet_h_m"), r.inlet_u_m_s = j.at("inlet_u_m_s"), r.inlet_phi = j.at("inlet_phi");
+    r.verdict = j.at("verdict"), r.measured = j.at("measured");
+    r.F = j.at("F"), r.h_m = j.at("h_m"), r.u_m_s = j.at("u_m_s"), r.phi = j.at("phi");
+    r.L_m = j.at("L_m"), r.h2_m = j.at("h2_m"), r.E_pa = j.at("E_pa"), r.dt_s = j.at("dt_s");
+    r.cpu_s = j.at("cpu_s"), r.wall_s = j.at("wall_s"), r.grains_max = j.at("grains_max"), r.steps = j.at("steps");
+    r.simulated_s = j.at("simulated_s");
+    return r;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;  // (a damaged record: the run is simulated again)
+  }
 }
 
 nlohmann::json interval_json(const MeanInterval& m) { return {{"mean", m.mean}, {"lo", m.lo}, {"hi", m.hi}, {"n", m.n}}; }
@@ -209,16 +242,23 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
     run.index = static_cast<int>(R.runs.size()) + 1, run.seed = seed, run.tuning = tuning;
     run.inlet_h_m = h_in, run.inlet_u_m_s = u_in, run.inlet_phi = R.phi;
     const fs::path dir = o.work_dir / fmt::format("run-{}", run.index);
+    const dem::Scene scene = similarity_scene(R, case_in, geo, h_in, u_in, seed, o.threads, o.fidelity, dir);
+    run.E_pa = scene.grains.E_pa, run.dt_s = scene.run.dt_s;
+    dem::Scene written = scene;  // `granjump simulate --scene run-K/scene.toml` re-runs it (paths relative to run-K/)
+    written.output.snapshot_dir = "snapshots", written.output.flux_csv = "flux.csv";
+    const std::string scene_text = dem::scene_toml(written);
+    if (auto done = finished_run(dir, scene_text)) {  // resumed: the same scene ran to its end before
+      done->index = run.index, done->tuning = tuning;
+      R.cpu_s += done->cpu_s;
+      say(fmt::format("run {} (seed {}): resumed from {} (the same scene, finished before)", run.index, seed,
+                      (dir / "run.json").string()));
+      R.runs.push_back(*done);
+      return *done;
+    }
     std::error_code ec;
     fs::remove_all(dir, ec);
     fs::create_directories(dir);
-    const dem::Scene scene = similarity_scene(R, case_in, geo, h_in, u_in, seed, o.threads, o.fidelity, dir);
-    run.E_pa = scene.grains.E_pa, run.dt_s = scene.run.dt_s;
-    {  // the scene as a file: `granjump simulate --scene run-K/scene.toml` re-runs it (output paths relative to run-K/)
-      dem::Scene written = scene;
-      written.output.snapshot_dir = "snapshots", written.output.flux_csv = "flux.csv";
-      write_file_atomically(dir / "scene.toml", dem::scene_toml(written));
-    }
+    write_file_atomically(dir / "scene.toml", scene_text);
     dem::RunOptions ro;
     ro.threads = o.threads;
     ro.cache_dir = o.cache_dir;
@@ -252,6 +292,7 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
       run.verdict += ": " + sj.verdict_detail;
     }
     R.cpu_s += run.cpu_s;
+    write_file_atomically(dir / "run.json", run_json(run).dump(2) + "\n");  // last: marks the run finished
     say(run.measured ? fmt::format("run {}: F = {:.3f}, h/d = {:.2f}, L = {:.4g} m, h2 = {:.4g} m ({:.0f} s CPU)",
                                    run.index, run.F, run.h_m / d, run.L_m, run.h2_m, run.cpu_s)
                      : fmt::format("run {}: {} ({:.0f} s CPU)", run.index, run.verdict, run.cpu_s));
@@ -347,12 +388,7 @@ std::string DesignCheckResult::to_json() const {
                     {"at_achieved_state", {{"L_m", predicted_at_achieved_L_m}, {"h2_m", predicted_at_achieved_h2_m}}},
                     {"case_dim", {{"L_m", case_predicted_L_m}, {"h2_m", case_predicted_h2_m}}}};
   nlohmann::json runs = nlohmann::json::array();
-  for (const auto& r : this->runs)
-    runs.push_back({{"run", r.index}, {"seed", r.seed}, {"tuning", r.tuning}, {"inlet_h_m", r.inlet_h_m},
-                    {"inlet_u_m_s", r.inlet_u_m_s}, {"verdict", r.verdict}, {"measured", r.measured},
-                    {"F", r.F}, {"h_m", r.h_m}, {"u_m_s", r.u_m_s}, {"phi", r.phi}, {"L_m", r.L_m}, {"h2_m", r.h2_m},
-                    {"E_pa", r.E_pa}, {"dt_s", r.dt_s}, {"cpu_s", r.cpu_s}, {"wall_s", r.wall_s}, {"grains_max", r.grains_max}, {"steps", r.steps},
-                    {"simulated_s", r.simulated_s}});
+  for (const auto& r : this->runs) runs.push_back(run_json(r));
   j["runs"] = runs;
   j["verdict"] = verdict;
   j["seeds"] = seeds();
