@@ -18,14 +18,15 @@ granjump_cli_test(size_json_keys 0 "\"required_height_m\": 7\\.71"
 granjump_cli_test(size_json_default_calibrated 0 "\"status\": \"calibrated\""
   size --case ${EX}/catching-dam.toml --format json)
 # The closure (issue 16 item 3): dem's measured closure by default, named with its error; the paper's on request
-# gives the h2 the paper's closure gave before (6.176 m, printed as 6.18 m by manuals/user-guide.md before); mu_eff is
-# then an input, and refused with the measured one.
+# (6.231 m with the paper-fidelity dem-3d's L = 2.580 m; 6.176 m with the quick set's 2.51 m); mu_eff is then an
+# input, and refused with the measured one.
 granjump_cli_test(size_json_measured_closure 0 "\"name\": \"budget-dem-2d\""
   size --case ${EX}/catching-dam.toml --format json)
-granjump_cli_test(size_closure_paper 0 "height behind the jump h2 +6\\.176 m"
+granjump_cli_test(size_closure_paper 0 "height behind the jump h2 +6\\.231 m"
   size --case ${EX}/catching-dam.toml --closure paper)
-# ... and it says how the unused measured closure's error was measured (dem-3d's on 3-D cases it was not fitted on)
-granjump_cli_test(size_closure_paper_names_error_method 0 "has h2 error median 9\\.6 %, p90 12\\.0 % \\(calibrated on 42 2d cases, applied to the 6 3d"
+# ... and it says how the unused measured closure's error was measured (dem-3d's on the 6 paper-fidelity 3-D cases it
+# was not fitted on: data/validation/results/paper-3d/README.md, 6.5 % / 14.2 %)
+granjump_cli_test(size_closure_paper_names_error_method 0 "has h2 error median 6\\.5 %, p90 14\\.2 % \\(calibrated on 42 2d cases, applied to the 6 3d"
   size --case ${EX}/catching-dam.toml --closure paper --format brief)
 granjump_cli_test(size_mu_eff_with_measured_closure 2 "mu_eff is an input of the paper's closure only"
   size --case ${EX}/catching-dam.toml --mu-eff 0.3)

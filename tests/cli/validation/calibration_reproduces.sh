@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# The shipped DEM-calibrated sets are what `granjump calibrate` gives on the committed results table
-# (data/validation/results/calibration/results.csv): re-fit each dimension into a scratch file and compare
+# The shipped DEM-calibrated sets are what `granjump calibrate` gives on the committed results table each names
+# (provenance.data_file: the 2-D set data/validation/results/calibration/results.csv, the 3-D set the paper-fidelity
+# runs of data/validation/results/paper-3d/results.csv): re-fit each dimension into a scratch file and compare
 # alpha, beta, gamma and gamma_log_sd with data/coefficients/dem-<dim>.toml (files keep 7 / 6 digits).
 #   calibration_reproduces.sh GRANJUMP REPO_ROOT OUTDIR
 set -euo pipefail
 gj=$1 root=$2 out=$3
 mkdir -p "$out"
 for dim in 2d 3d; do
-  "$gj" calibrate --data "$root/data/validation/results/calibration/results.csv" --dim "$dim" --name dem \
+  data=$(/usr/bin/python3 -c "import sys, tomllib; print(tomllib.load(open(sys.argv[1], 'rb'))['provenance']['data_file'])" \
+         "$root/data/coefficients/dem-$dim.toml")
+  "$gj" calibrate --data "$root/$data" --dim "$dim" --name dem \
     --case-set "$root/data/validation/index.toml" --out "$out/dem-$dim.toml" > "$out/calibrate-$dim.log"
   /usr/bin/python3 - "$out/dem-$dim.toml" "$root/data/coefficients/dem-$dim.toml" <<'PY'
 import sys, tomllib

@@ -95,16 +95,16 @@ TEST(CalculationReport, DefaultsAreTagged) {
 }
 
 // The load's resultant by hand from the example's printed numbers (`granjump size --case
-// examples/catching-dam.toml --format json`, measured closure of dem-3d): earth pressure 102.434 kN/m at
-// h2/3 = 1.29406 m, momentum flux 57.5077 kN/m at h2/2 = 1.94110 m, on 0.5 m of snow:
-// (102.434 x 1.29406 + 57.5077 x 1.94110) / 159.942 + 0.5 = 2.0267 m.
+// examples/catching-dam.toml --format json`, measured closure of dem-3d): earth pressure 104.109 kN/m at
+// h2/3 = 1.30460 m, momentum flux 57.0432 kN/m at h2/2 = 1.95691 m, on 0.5 m of snow:
+// (104.109 x 1.30460 + 57.0432 x 1.95691) / 161.152 + 0.5 = 2.0355 m.
 TEST(CalculationReport, LoadActsAtTheResultantOfItsDistributions) {
   DesignCase c;
   const DesignResult r = example_result(c);
   const std::string md = calculation_report_text(c, r, ReportFormat::markdown, {"x", "now", ""}, "f.svg");
   const std::string row = md_row(md, "height of the load's resultant above the dam foot");
   ASSERT_FALSE(row.empty());
-  EXPECT_NEAR(std::stod(row.substr(row.find("| ", 2) + 2)), 2.0267, 2e-4) << row;
+  EXPECT_NEAR(std::stod(row.substr(row.find("| ", 2) + 2)), 2.0355, 2e-4) << row;
 }
 
 // The HTML is one file: the figure is inline, nothing is loaded from elsewhere.
