@@ -35,7 +35,7 @@ struct ValidateCliOptions {
   double lab_d = 0;
   int seeds = 1, tuning_runs = 3;
   double tolerance = 0.05;
-  bool plan = false;
+  bool plan = false, prefill = false;
 };
 
 }  // namespace
@@ -82,10 +82,13 @@ void register_validate(CLI::App& app) {
   auto* plan = sub->add_flag("--plan", opt->plan,
                              "with --design: write the first run's scene (run-1/scene.toml) and print its size, "
                              "contacts and steady-state test; simulate nothing");
+  auto* prefill = sub->add_flag("--prefill", opt->prefill,
+                                "with --design: start each run as the jump it should hold (the flow up to the held "
+                                "position, a deposit of 2 x the predicted h2 beyond it), the outlet open at once");
   auto* format = sub->add_option("--format", opt->format, "with --design: text (default) or json")
                      ->transform(one_of({"text", "json"}));
   design->excludes(c), design->excludes(a), design->excludes(t), design->excludes(retry), design->excludes(index);
-  for (CLI::Option* o : {dim, lab_d, seeds, tuning, tol, format, plan}) o->needs(design);
+  for (CLI::Option* o : {dim, lab_d, seeds, tuning, tol, format, plan, prefill}) o->needs(design);
   sub->callback([opt]() {
     if (!opt->design.empty()) {
       if (!(opt->tolerance > 0 && opt->tolerance < 1))
@@ -100,6 +103,7 @@ void register_validate(CLI::App& app) {
       o.seeds = opt->seeds, o.threads = opt->threads, o.tuning_runs = opt->tuning_runs;
       o.state_tolerance = opt->tolerance;
       o.plan_only = opt->plan;
+      o.prefill = opt->prefill;
       o.fidelity = opt->fidelity == "index" ? "paper" : opt->fidelity;
       o.work_dir = opt->results;
       o.cache_dir = cache_directory();

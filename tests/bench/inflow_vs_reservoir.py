@@ -2,7 +2,7 @@
 """The similarity scene against the reservoir set-up at the same incoming state (issue 17 item 3; manuals/benchmarks.md
 "Inflow boundary against the reservoir").
 
-    tests/bench/inflow_vs_reservoir.py GRANJUMP RUN [--seeds N] [CASE ...]
+    tests/bench/inflow_vs_reservoir.py GRANJUMP RUN [--seeds N] [--design-arg ARG ...] [CASE ...]
     tests/bench/inflow_vs_reservoir.py --table RUN/summary.json     (the table of a finished run; no scipy needed)
 
 For each 2-D case of data/validation/index.toml (default: one at low, mid and high F): N seeds (init.seed 1..N) of its
@@ -106,6 +106,11 @@ def main():
         i = args.index("--seeds")
         seeds = int(args[i + 1])
         del args[i:i + 2]
+    extra = []  # --design-arg ARG: passed to validate --design (e.g. --design-arg --prefill)
+    while "--design-arg" in args:
+        i = args.index("--design-arg")
+        extra.append(args[i + 1])
+        del args[i:i + 2]
     cases = args[2:] or DEFAULT
     os.makedirs(out, exist_ok=True)
     summary = {"seeds": seeds, "cases": {}}
@@ -131,7 +136,7 @@ def main():
         if not os.path.exists(djson):
             env = dict(os.environ, GRANJUMP_CACHE_DIR=os.path.join(out, "cache"))
             r = subprocess.run([gj, "validate", "--design", dcase, "--seeds", str(seeds), "--threads", "1",
-                                "--format", "json", "--results", ddir], stdout=subprocess.PIPE,
+                                "--format", "json", "--results", ddir] + extra, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True, env=env)
             if r.returncode != 0:
                 why = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"

@@ -157,6 +157,7 @@ std::vector<Key> scene_keys(Scene& s) {
   k.push_back(number("inflow", "template_length_over_d", &in.template_length_over_d, 4.0, 100000.0));
   k.push_back(number("inflow", "development_time_s", &in.development_time_s, 0.0, 1.0e4, false, "s"));
   k.push_back(number("inflow", "gate_feed_forward", &in.gate_feed_forward, 0.05, 2.0));
+  k.push_back(number("inflow", "deposit_height_m", &in.deposit_height_m, 0.0, inf, false, "m"));
   auto& o = s.outlet;
   k.push_back(number("outlet", "open_at_fraction", &o.open_at_fraction, 0.0, 1.0, true));
   k.push_back(number("outlet", "initial_opening_m", &o.initial_opening_m, 0.0, inf, true, "m"));
@@ -265,6 +266,9 @@ Scene load_scene(const fs::path& file, const std::string& fidelity_override) {
     if (s.inflow.thickness_m < s.grains.d_m)
       throw InputError(fmt::format("{}: key 'inflow.thickness_m' = {} m is thinner than one grain (d = {} m)", where,
                                    s.inflow.thickness_m, s.grains.d_m));
+    if (s.inflow.deposit_height_m > 0 && s.inflow.deposit_height_m < s.grains.d_m)
+      throw InputError(fmt::format("{}: key 'inflow.deposit_height_m' = {} m: expected 0 (no deposit) or at least one "
+                                   "grain diameter (d = {} m)", where, s.inflow.deposit_height_m, s.grains.d_m));
   } else if (s.kind == SceneKind::standing_jump) {
     if (s.reservoir.width_m >= s.chute_length_m)
       throw InputError(fmt::format("{}: key 'reservoir.width_m' = {} m must be < 'chute.length_m' = {} m", where,
@@ -325,9 +329,11 @@ std::string scene_toml(const Scene& s) {
     if (s.inflow.enabled) {
       const auto& f = s.inflow;
       o += fmt::format("[inflow]\nthickness_m = {}\nspeed_m_s = {}\npacking = {}\nkinematic_length_over_d = {}\n"
-                       "template_length_over_d = {}\ndevelopment_time_s = {}\ngate_feed_forward = {}\n\n",
+                       "template_length_over_d = {}\ndevelopment_time_s = {}\ngate_feed_forward = {}\n"
+                       "deposit_height_m = {}\n\n",
                        n(f.thickness_m), n(f.speed_m_s), n(f.packing), n(f.kinematic_length_over_d),
-                       n(f.template_length_over_d), n(f.development_time_s), n(f.gate_feed_forward));
+                       n(f.template_length_over_d), n(f.development_time_s), n(f.gate_feed_forward),
+                       n(f.deposit_height_m));
     } else {
       o += fmt::format("[reservoir]\nwidth_m = {}\ngate_opening_m = {}\nfill_height_m = {}\n\n", n(s.reservoir.width_m),
                        n(s.reservoir.gate_opening_m), n(s.reservoir.fill_height_m));

@@ -572,7 +572,38 @@ struct JumpRun {
       const double F = feed->u / std::sqrt(gravity_m_s2 * s.inflow.thickness_m * cos_z);
       R.inflow.gate_feed_forward_m =
           std::min(oc.max_opening_m, s.inflow.gate_feed_forward * s.inflow.thickness_m * std::cbrt(F * F));
+      if (s.inflow.deposit_height_m > 0) prefill();
     }
+  }
+
+  // The chute as the jump it should hold: the kinematic zone and the developed flow up to the held position (the
+  // template's images continued downstream, free, with their own velocities and spins), a lattice deposit at rest
+  // of deposit_height_m from one grain diameter beyond it to the outlet. The prefill is not counted as injected.
+  void prefill() {
+    const double D = feed->x_release - feed->x_enter;
+    feed->inject(eng, D / feed->u, next_id, s.grains.rho_p);
+    feed->injected_kg = 0, feed->injected = 0;
+    const GrainState& T = feed->tpl.g;
+    const double L = feed->tpl.length_m, x_hold = x_gate + oc.open_at_fraction * L_c;
+    for (std::size_t i = 0; i < T.size(); ++i) {
+      const double x0 = feed->x_enter + T.x[i] + feed->tape_m;  // the tape's phase, continued: x0 - c L
+      for (double c = std::ceil((x0 - x_hold) / L); x0 - c * L > feed->x_release; ++c) {
+        eng.add_grain(next_id++, T.r[i], x0 - c * L, T.y[i], T.z[i], T.vx[i], T.vy[i], T.vz[i]);
+        const std::size_t k = eng.grains().size() - 1;
+        eng.set_velocity(k, T.vx[i], T.vy[i], T.vz[i], T.wx[i], T.wy[i], T.wz[i]);
+      }
+    }
+    const double sp = s.init.spacing_m, x_dep = x_hold + d, r_max = 0.5 * d * (1 + s.grains.size_spread);
+    Scene ds = s;
+    ds.kind = SceneKind::periodic_chute;
+    ds.chute_length_m = x_out - r_max - x_dep;
+    ds.init.columns = static_cast<int>(std::floor(ds.chute_length_m / sp));
+    ds.init.columns_y = s.dim == Dimension::three_d ? std::max(1, static_cast<int>(std::floor(s.width_m / sp + 1e-9))) : 1;
+    ds.init.rows = static_cast<int>(std::floor((s.inflow.deposit_height_m - s.init.lowest_row_z_m) / sp)) + 1;
+    if (ds.init.columns < 1 || ds.init.rows < 1) return;
+    const GrainState dep = make_lattice_grains(ds);
+    for (std::size_t i = 0; i < dep.size(); ++i)
+      eng.add_grain(next_id++, dep.r[i], x_dep + dep.x[i], dep.y[i], dep.z[i], dep.vx[i], dep.vy[i], dep.vz[i]);
   }
 
   const Scene s;
@@ -635,6 +666,14 @@ struct JumpRun {
       advance(std::min(1000L, s.run.settle_steps - done));
     }
     R.gate_open_time_s = eng.time_s();
+    if (feed && s.inflow.deposit_height_m > 0) {  // prefilled: the jump stands at its held position, the outlet opens
+      phase = "control";
+      opening = R.inflow.gate_feed_forward_m;
+      eng.set_plate_low(outlet_plate, opening);
+      R.outlet_open_time_s = eng.time_s();
+      x_smooth = x_target;
+      last_control_t = eng.time_s();
+    }
     if (!feed) {
       eng.set_plate_low(1, H);
       n_res_prev = count_reservoir(m_res_prev);

@@ -49,7 +49,8 @@ struct SceneGeometry {
 // The similarity scene: the paper's grains and contacts (sec. 2.1) at diameter d, the stiffness and the time step
 // scaled so that E/(rho g d) and dt sqrt(g/d) are the paper's, the controller's time scales by sqrt(d/0.04 m).
 dem::Scene similarity_scene(const DesignCheckResult& R, const DesignInput& in, const SceneGeometry& geo, double h_in,
-                            double u_in, int seed, int threads, const std::string& fidelity, const fs::path& dir) {
+                            double u_in, int seed, int threads, const std::string& fidelity, const fs::path& dir,
+                            bool prefill) {
   const double d = R.d_sim_m, lam = d / paper_d_m, tscale = std::sqrt(lam);
   dem::Scene s;
   s.source = R.case_file + " (similarity scene)";
@@ -82,7 +83,8 @@ dem::Scene similarity_scene(const DesignCheckResult& R, const DesignInput& in, c
   s.inflow.thickness_m = h_in, s.inflow.speed_m_s = u_in, s.inflow.packing = R.phi;
   s.outlet.open_at_fraction = (geo.x_target - geo.x_kinematic) / (geo.x_out - geo.x_kinematic);
   s.outlet.max_opening_m = std::max(0.8 * lam, 3.0 * R.predicted_h2_m / R.scale);
-  s.outlet.gain_position_per_s = 2.0 / tscale, s.outlet.gain_velocity = 4.0;
+  s.outlet.gain_position_per_s = 2.0 / tscale, s.outlet.gain_velocity = prefill ? 8.0 : 4.0;
+  if (prefill) s.inflow.deposit_height_m = 2.0 * R.predicted_h2_m / R.scale;
   // the gate's first opening: the steady opening of the committed 2-D reservoir cases over the critical depth
   // h F^(2/3), 0.9405 - 0.2285 ln F (rms 0.058, 42 cases, F 1.39-7.58; data/validation/results/calibration/
   // gate_feedforward.py), within the range they span; its speed limit grows with the flow's thickness beyond 10 d
@@ -213,7 +215,7 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
   fs::create_directories(o.work_dir);
   double h_in = h_t, u_in = u_t;
   {  // the plan: the first run's scene and the grains it will hold at the steady state
-    const dem::Scene first = similarity_scene(R, case_in, geo, h_in, u_in, 1, o.threads, o.fidelity, o.work_dir);
+    const dem::Scene first = similarity_scene(R, case_in, geo, h_in, u_in, 1, o.threads, o.fidelity, o.work_dir, o.prefill);
     auto& P = R.plan;
     P.E_pa = first.grains.E_pa, P.dt_s = first.run.dt_s;
     P.drift_max_m = first.steady.drift_max_over_d * d, P.window_s = first.steady.drift_window_s;
@@ -231,7 +233,7 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
     R.plan_only = true;
     const fs::path dir = o.work_dir / "run-1";
     fs::create_directories(dir);
-    dem::Scene written = similarity_scene(R, case_in, geo, h_in, u_in, 1, o.threads, o.fidelity, dir);
+    dem::Scene written = similarity_scene(R, case_in, geo, h_in, u_in, 1, o.threads, o.fidelity, dir, o.prefill);
     written.output.snapshot_dir = "snapshots", written.output.flux_csv = "flux.csv";
     write_file_atomically(dir / "scene.toml", dem::scene_toml(written));
     R.verdict = "plan only: nothing simulated (the first run's scene is run-1/scene.toml)";
@@ -242,7 +244,7 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
     run.index = static_cast<int>(R.runs.size()) + 1, run.seed = seed, run.tuning = tuning;
     run.inlet_h_m = h_in, run.inlet_u_m_s = u_in, run.inlet_phi = R.phi;
     const fs::path dir = o.work_dir / fmt::format("run-{}", run.index);
-    const dem::Scene scene = similarity_scene(R, case_in, geo, h_in, u_in, seed, o.threads, o.fidelity, dir);
+    const dem::Scene scene = similarity_scene(R, case_in, geo, h_in, u_in, seed, o.threads, o.fidelity, dir, o.prefill);
     run.E_pa = scene.grains.E_pa, run.dt_s = scene.run.dt_s;
     dem::Scene written = scene;  // `granjump simulate --scene run-K/scene.toml` re-runs it (paths relative to run-K/)
     written.output.snapshot_dir = "snapshots", written.output.flux_csv = "flux.csv";

@@ -41,6 +41,8 @@ TEST(DemInflow, SceneKeysAreCheckedAndNameTheirRange) {
                 .find("leaves no chute beyond the inflow's kinematic zone"),
             std::string::npos);
   EXPECT_NE(message_of("f.toml", sj + "[inflow]\nspeed = 3\n").find("unknown key 'inflow.speed'"), std::string::npos);
+  EXPECT_NE(message_of("g.toml", sj + "[inflow]\ndeposit_height_m = 0.01\n").find("expected 0 (no deposit) or at least one grain diameter"),
+            std::string::npos);
   const Scene s = load_scene(example);
   EXPECT_TRUE(s.inflow.enabled);
   EXPECT_DOUBLE_EQ(chute_start_m(s), 4 * 0.04);  // the kinematic zone's end
@@ -102,6 +104,32 @@ TEST(DemInflow, EnteringMassFluxIsExactAndConserved) {
   EXPECT_EQ(again.grains_end, r.grains_end);
   EXPECT_EQ(again.history.back().jump_x_m, r.history.back().jump_x_m);
   fs::remove_all(cache);
+}
+
+// deposit_height_m: the chute starts as the jump it should hold and the outlet opens at once. The example's numbers
+// by hand: held position x_hold = 0.16 + 0.4 x 4.84 = 2.096 m; the deposit lattice from x_hold + d = 2.136 m to the
+// outlet less r_max (5 - 0.023 m): floor(2.841 / 0.047) = 60 columns, rows up to 0.4 m from z = 0.03 m:
+// floor(0.37 / 0.047) + 1 = 8, so 480 grains at rest; the flow from x_enter = r_max to x_hold holds
+// phi h (x_hold - x_enter) / (pi r^2 (1 + s^2/3)) grains (the template matches phi h within 3 %).
+TEST(DemInflow, PrefilledChuteStartsAsTheJumpWithTheOutletOpen) {
+  RunOptions ro;
+  ro.threads = 1;
+  ro.cache_dir = fs::temp_directory_path() / "granjump-inflow-cache-prefill";
+  Scene s = short_run();
+  s.inflow.deposit_height_m = 0.4;
+  s.steady.max_time_s = 1.0;
+  const StandingJumpResult r = run_standing_jump(s, ro);
+  EXPECT_EQ(r.outlet_open_time_s, 0.0);
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_EQ(r.history.front().phase, "control");
+  const double rm = 0.02, sp = 0.15, x_enter = rm * (1 + sp), x_hold = 0.16 + 0.4 * 4.84;
+  const double flow = 0.58 * 0.21 * (x_hold - x_enter) / (kPi * rm * rm * (1 + sp * sp / 3));
+  // the first sample: the prefill plus the images that entered in its 30 steps (u t = 0.029 m: about 3 grains)
+  EXPECT_NEAR(static_cast<double>(r.history.front().grains), 480 + flow + 3, 0.03 * flow + 4) << "flow " << flow;
+  // the prefill is not counted as entered: the entered mass is still the tape's travel times the template's mass
+  const double grain_kg = 2500 * 4.0 / 3.0 * kPi * std::pow(rm * (1 + sp), 3);
+  EXPECT_NEAR(r.inflow.injected_kg, r.inflow.target_kg_s * r.inflow.injection_time_s, grain_kg);
+  fs::remove_all(ro.cache_dir);
 }
 
 TEST(DemScene, SceneTomlReadsBackToTheSameScene) {

@@ -94,6 +94,9 @@ struct Inflow {
   double template_length_over_d = 40.0;  // [d]
   double development_time_s = 2.0;       // [s]
   double gate_feed_forward = 1.0;        // the outlet's first opening: this x the critical depth h F^(2/3)
+  // > 0: the chute starts as the jump it should hold (the developed flow up to the held position, a deposit at
+  // rest of this height beyond it) and the outlet opens at once, skipping the fill and the bore [m]
+  double deposit_height_m = 0.0;
 };
 
 struct OutletControl {

@@ -26,6 +26,10 @@ struct DesignCheckOptions {
   int tuning_runs = 3;               // at most this many runs correct the inlet state
   double state_tolerance = 0.05;     // target F and h/d at the toe within this (relative)
   bool plan_only = false;            // build and write the first run's scene, estimate its size, run nothing
+  // start each run as the jump it should hold: the flow up to the held position, a deposit of 2 x the predicted
+  // h2 beyond it (dem/scene.h Inflow::deposit_height_m), the outlet open at once; the gate's velocity feedback 8
+  // instead of 4 (it damps the oscillation of a chute that starts near its steady state)
+  bool prefill = false;
   std::string fidelity = "paper";
   std::filesystem::path work_dir;    // runs: work_dir/run-K/{scene.toml,simulate.json,measure.json,flux.csv,snapshots}
   std::filesystem::path cache_dir;   // the inflow templates (dem::RunOptions::cache_dir)
