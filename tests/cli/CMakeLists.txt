@@ -193,10 +193,14 @@ granjump_cli_test(validate_design_plan_window 0 "\"strict_window_s\": 5\\.196[0-
   validate --design ${EX}/catching-dam.toml --plan --format json --results ${CMAKE_CURRENT_BINARY_DIR}/design-plan-cd2)
 granjump_cli_test(validate_design_plan_thin 0 "strict steady test: drift < 0\\.12 m over 3 s"
   validate --design ${EX}/design-check-2d.toml --plan --results ${CMAKE_CURRENT_BINARY_DIR}/design-plan-thin)
+# --prefill: the run starts as the jump (outlet open at t = 0) and is measured (3 s of CPU against 5 s)
+granjump_cli_test(validate_design_prefill 0 "\"seeds\": 1"
+  validate --design ${EX}/design-check-2d.toml --tuning-runs 1 --prefill --format json
+  --results ${CMAKE_CURRENT_BINARY_DIR}/design-check-prefill)
 # a finished run of the same scene is resumed, not simulated again (long design-scale runs survive an interruption)
 add_test(NAME cli.validate_design_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/design_resume.sh ${GJ}
   ${EX}/design-check-2d.toml ${CMAKE_CURRENT_BINARY_DIR}/design-resume)
-set_tests_properties(cli.validate_design cli.validate_design_one_run cli.validate_design_resume PROPERTIES
+set_tests_properties(cli.validate_design cli.validate_design_one_run cli.validate_design_resume cli.validate_design_prefill PROPERTIES
   ENVIRONMENT "GRANJUMP_DATA_DIR=${PROJECT_SOURCE_DIR}/data;GRANJUMP_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 
 # Validation and calibration (manuals/validation.md). synthetic-2d.csv: 30 cases drawn from the law with
