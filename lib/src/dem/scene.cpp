@@ -298,6 +298,13 @@ double chute_start_m(const Scene& s) {
   return s.inflow.enabled ? s.inflow.kinematic_length_over_d * s.grains.d_m : s.reservoir.width_m;
 }
 
+std::vector<std::string> scene_key_names() {
+  Scene s;
+  std::vector<std::string> names;
+  for (const Key& k : scene_keys(s)) names.push_back(k.table + "." + k.name);
+  return names;
+}
+
 std::string scene_toml(const Scene& s) {
   auto n = [](double v) { return fmt::format("{:.17g}", v); };
   auto q = [](const std::string& v) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <string>
 
 #include "granjump/core/errors.h"
@@ -130,6 +132,36 @@ TEST(DemInflow, PrefilledChuteStartsAsTheJumpWithTheOutletOpen) {
   const double grain_kg = 2500 * 4.0 / 3.0 * kPi * std::pow(rm * (1 + sp), 3);
   EXPECT_NEAR(r.inflow.injected_kg, r.inflow.target_kg_s * r.inflow.injection_time_s, grain_kg);
   fs::remove_all(ro.cache_dir);
+}
+
+// scene_toml is written beside the key registry: every registered key of a standing-jump scene is in its text
+// (the other feed's table aside), so a key added to the registry and forgotten here fails this test.
+TEST(DemScene, SceneTomlWritesEveryRegisteredKey) {
+  const Scene inflow = load_scene(example);
+  const Scene reservoir = load_scene(fs::path(GRANJUMP_SOURCE_DIR) / "examples/scenes/jump-2d-h10.toml");
+  for (const Scene* sc : {&inflow, &reservoir}) {
+    const std::string text = scene_toml(*sc);
+    std::string table;
+    std::set<std::string> written;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      if (line.size() > 2 && line.front() == '[') table = line.substr(1, line.find(']') - 1);
+      else if (const auto eq = line.find(" = "); eq != std::string::npos && line.front() != '#')
+        written.insert(table + "." + line.substr(0, eq));
+    }
+    const std::string other = sc->inflow.enabled ? "reservoir." : "inflow.";
+    std::size_t checked = 0;
+    for (const std::string& key : scene_key_names()) {
+      if (key.rfind(other, 0) == 0) continue;
+      ++checked;
+      if (key == "grains.kn_n_m" || key == "grains.E_pa") {  // alternatives: the stiffness as k_n or as E
+        EXPECT_TRUE(written.count("grains.kn_n_m") + written.count("grains.E_pa") == 1) << key;
+        continue;
+      }
+      EXPECT_TRUE(written.count(key)) << key << " is registered but scene_toml does not write it";
+    }
+    EXPECT_GT(checked, 50u);
+  }
 }
 
 TEST(DemScene, SceneTomlReadsBackToTheSameScene) {

@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "granjump/core/constants.h"
 
@@ -168,6 +169,8 @@ Scene load_scene(const std::filesystem::path& file, const std::string& fidelity)
 // "%.17g"; fidelity "paper", since the levels' reductions are already in the values). For runs built in code
 // (validate --design), so each can be re-run with `granjump simulate --scene`.
 std::string scene_toml(const Scene& scene);
+// Every key a scene file may hold, as "table.name" (the registry load_scene reads by).
+std::vector<std::string> scene_key_names();
 
 // Named fidelity levels: "paper" (no change), "medium", "quick" (small enough for CI). Each is a set of
 // reductions listed in manuals/dem.md. Throws InputError for an unknown name.
