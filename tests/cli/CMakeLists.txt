@@ -185,13 +185,14 @@ granjump_cli_test(validate_design_one_run 0 "\"seeds\": 1"
   validate --design ${EX}/design-check-2d.toml --tuning-runs 1 --format json
   --results ${CMAKE_CURRENT_BINARY_DIR}/design-check-1)
 # --plan writes the first run's scene and simulates nothing; the strict steady test in the flow's scale beyond
-# h/d 10: the catching dam's h/d 30 gives a drift limit of 3 d x 30/10 = 0.36 m over 3 s x sqrt(3) = 5.196 s,
-# the bundled case's h/d 5.24 keeps 3 d = 0.12 m over 3 s
+# h/d 10 and never tighter than L/7: the catching dam's h/d 30 gives a drift limit of 3 d x 30/10 = 0.36 m (L/7 =
+# 0.20 m) over 3 s x sqrt(3) = 5.196 s; the bundled case's h/d 5.24 keeps 3 s, its drift limit is L/7 = 1.039 m / 7
+# = 0.148 m (size's 2-D L, printed by the same command), more than 3 d = 0.12 m
 granjump_cli_test(validate_design_plan_drift 0 "\"strict_drift_max_m\": 0\\.36[0-9]*,"
   validate --design ${EX}/catching-dam.toml --plan --format json --results ${CMAKE_CURRENT_BINARY_DIR}/design-plan-cd)
 granjump_cli_test(validate_design_plan_window 0 "\"strict_window_s\": 5\\.196[0-9]*"
   validate --design ${EX}/catching-dam.toml --plan --format json --results ${CMAKE_CURRENT_BINARY_DIR}/design-plan-cd2)
-granjump_cli_test(validate_design_plan_thin 0 "strict steady test: drift < 0\\.12 m over 3 s"
+granjump_cli_test(validate_design_plan_thin 0 "strict steady test: drift < 0\\.148 m over 3 s"
   validate --design ${EX}/design-check-2d.toml --plan --results ${CMAKE_CURRENT_BINARY_DIR}/design-plan-thin)
 # --prefill: the run starts as the jump (outlet open at t = 0) and is measured (3 s of CPU against 5 s)
 granjump_cli_test(validate_design_prefill 0 "\"seeds\": 1"

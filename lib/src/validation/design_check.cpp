@@ -96,8 +96,9 @@ dem::Scene similarity_scene(const DesignCheckResult& R, const DesignInput& in, c
   const double length_factor = std::max(1.0, geo.x_out / (150.0 * d));  // the reservoir cases' chute: 150 d
   // the strict test in the flow's own scale beyond the committed cases' toe h/d (median 9.2, up to 12.7): a
   // flow of h > 10 d wanders by a fixed fraction of h, not of d, over a time ~ sqrt(h / g) (Froude similarity)
+  // and never tighter than L/7, the limit the case set gives its long near-critical jumps (8 d, about L/7)
   const double flow_scale = std::max(1.0, R.target_h_over_d / 10.0), flow_time = std::sqrt(flow_scale);
-  s.steady.drift_max_over_d *= flow_scale;
+  s.steady.drift_max_over_d = std::max(s.steady.drift_max_over_d * flow_scale, R.predicted_L_m / R.scale / 7.0 / d);
   s.steady.drift_window_s *= tscale * flow_time, s.steady.long_window_s *= tscale * flow_time;
   s.steady.max_time_s = 40.0 * tscale * flow_time * length_factor;
   s.steady.bore_timeout_s = 20.0 * tscale * flow_time * length_factor;
