@@ -10,7 +10,8 @@ j() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d['meas
 first=$(j "$out/design.json")
 grep -q "inlet h = " "$out.1.err" || { echo "the first invocation printed no simulated run"; exit 1; }
 grep -q "resumed" "$out.1.err" && { echo "the first invocation claims a resumed run"; exit 1; }
-"$gj" validate --design "$case" --tuning-runs 1 --results "$out" >/dev/null 2>"$out.2.err" || { echo "second run failed"; cat "$out.2.err"; exit 1; }
+# (the case named by another path: the scene's header comment differs, the scene does not)
+"$gj" validate --design "$(dirname "$case")/./$(basename "$case")" --tuning-runs 1 --results "$out" >/dev/null 2>"$out.2.err" || { echo "second run failed"; cat "$out.2.err"; exit 1; }
 grep -q "run 1 (seed 1): resumed from" "$out.2.err" || { echo "the second invocation simulated again:"; cat "$out.2.err"; exit 1; }
 grep -q "inlet h = " "$out.2.err" && { echo "the resumed invocation ran the DEM"; exit 1; }
 second=$(j "$out/design.json")

@@ -118,12 +118,23 @@ nlohmann::json run_json(const DesignRun& r) {
           {"steps", r.steps}, {"simulated_s", r.simulated_s}};
 }
 
-// A run of an earlier invocation: its scene.toml is this scene's text and its run.json (written last) exists.
+// A scene file's text without its leading comment lines (scene_toml's header names the case file as invoked).
+std::string scene_body(const std::string& text) {
+  std::size_t at = 0;
+  while (at < text.size() && text[at] == '#') {
+    const std::size_t eol = text.find('\n', at);
+    at = eol == std::string::npos ? text.size() : eol + 1;
+  }
+  return text.substr(at);
+}
+
+// A run of an earlier invocation: its scene.toml is this scene (byte for byte, the header comment aside) and its
+// run.json (written last) exists.
 std::optional<DesignRun> finished_run(const fs::path& dir, const std::string& scene_text) {
   std::ifstream sf(dir / "scene.toml", std::ios::binary), rf(dir / "run.json");
   if (!sf || !rf) return std::nullopt;
   const std::string old((std::istreambuf_iterator<char>(sf)), std::istreambuf_iterator<char>());
-  if (old != scene_text) return std::nullopt;
+  if (scene_body(old) != scene_body(scene_text)) return std::nullopt;
   try {
     const nlohmann::json j = nlohmann::json::parse(rf);
     DesignRun r;
