@@ -215,9 +215,10 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
   const double L_p = R.predicted_L_m / R.scale, h2_p = R.predicted_h2_m / R.scale;
   SceneGeometry geo;
   geo.x_kinematic = 4.0 * d;
-  // the controller holds the half-speed point, near the jump's end: a development length of 5 h (at least 20 d)
-  // and L upstream of it, 1.5 L or 4 h2 (at least 30 d) of deposit downstream
-  geo.x_target = geo.x_kinematic + std::max(5.0 * h_t, 20.0 * d) + L_p;
+  // the controller holds the half-speed point, near the jump's end: a development length of 20 d (1.5 h for a
+  // flow thicker than 13 d) and L upstream of it (5 h let an accelerating flow drift from the inlet state: at
+  // F 1.6 the toe reached F 2.3, with 20 d 1.8), 1.5 L or 4 h2 (at least 30 d) of deposit downstream
+  geo.x_target = geo.x_kinematic + std::max(20.0 * d, 1.5 * h_t) + L_p;
   geo.x_out = geo.x_target + std::max({1.5 * L_p, 4.0 * h2_p, 30.0 * d});
   R.chute_length_m = geo.x_out, R.jump_target_x_m = geo.x_target;
   say(fmt::format("target at the toe: F = {:.3f}, h/d = {:.2f} (h = {:.4g} m, u = {:.4g} m/s at d = {:.4g} m); "
