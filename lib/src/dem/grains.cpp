@@ -1,5 +1,6 @@
 #include "granjump/dem/grains.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -140,6 +141,16 @@ GrainState read_grains_csv(const std::filesystem::path& file) {
     }
   }
   return g;
+}
+
+double mean_grain_measure(const Scene& s) {
+  const double r = 0.5 * s.grains.d_m, s2 = s.grains.size_spread * s.grains.size_spread;
+  return s.dim == Dimension::three_d ? 4.0 / 3.0 * pi * r * r * r * (1.0 + s2) : pi * r * r * (1.0 + s2 / 3.0);
+}
+
+int lattice_columns_y(const Scene& s) {
+  return s.dim == Dimension::three_d ? std::max(1, static_cast<int>(std::floor(s.width_m / s.init.spacing_m + 1e-9)))
+                                     : 1;
 }
 
 double mean_velocity_x(const GrainState& g) {

@@ -209,7 +209,7 @@ std::uint64_t fnv1a(const std::string& text) {
 
 FlowTemplate developed_flow(const Scene& s, const std::filesystem::path& cache_dir) {
   const Inflow& in = s.inflow;
-  const double d = s.grains.d_m, r_mean = 0.5 * d, sp = s.init.spacing_m;
+  const double d = s.grains.d_m, sp = s.init.spacing_m;
   const bool three = s.dim == Dimension::three_d;
   FlowTemplate T;
   const int nx = std::max(4, static_cast<int>(std::floor(in.template_length_over_d * d / sp)));
@@ -241,11 +241,10 @@ FlowTemplate developed_flow(const Scene& s, const std::filesystem::path& cache_d
   ts.kind = SceneKind::periodic_chute;
   ts.chute_length_m = T.length_m;
   ts.init.columns = nx;
-  ts.init.columns_y = three ? std::max(1, static_cast<int>(std::floor(s.width_m / sp + 1e-9))) : 1;
-  const double spread2 = s.grains.size_spread * s.grains.size_spread;
+  ts.init.columns_y = lattice_columns_y(s);
   auto grain_measure = [three](double r) { return three ? 4.0 / 3.0 * pi * r * r * r : pi * r * r; };  // [m^3], [m^2]
-  // grains needed: phi h L_t [x width] over the mean grain area (2-D) or volume (3-D); radii r (1 + s U), U in [-1, 1]
-  const double per_grain = grain_measure(r_mean) * (three ? 1.0 + spread2 : 1.0 + spread2 / 3.0);
+  // grains needed: phi h L_t [x width] over the mean grain area (2-D) or volume (3-D)
+  const double per_grain = mean_grain_measure(s);
   const double target = in.packing * in.thickness_m * T.length_m * (three ? s.width_m : 1.0);
   const double per_row = static_cast<double>(ts.init.columns) * ts.init.columns_y;
   ts.init.rows = static_cast<int>(std::ceil(1.25 * target / per_grain / per_row)) + 1;
@@ -598,7 +597,7 @@ struct JumpRun {
     ds.kind = SceneKind::periodic_chute;
     ds.chute_length_m = x_out - r_max - x_dep;
     ds.init.columns = static_cast<int>(std::floor(ds.chute_length_m / sp));
-    ds.init.columns_y = s.dim == Dimension::three_d ? std::max(1, static_cast<int>(std::floor(s.width_m / sp + 1e-9))) : 1;
+    ds.init.columns_y = lattice_columns_y(s);
     ds.init.rows = static_cast<int>(std::floor((s.inflow.deposit_height_m - s.init.lowest_row_z_m) / sp)) + 1;
     if (ds.init.columns < 1 || ds.init.rows < 1) return;
     const GrainState dep = make_lattice_grains(ds);
@@ -658,6 +657,16 @@ struct JumpRun {
     R.verdict_detail = std::move(detail);
   }
 
+  // The outlet opens at time t to its first opening (an inflow's feed-forward, else initial_opening_m) and the
+  // controller takes over from there.
+  void open_outlet(double t) {
+    phase = "control";
+    opening = feed ? R.inflow.gate_feed_forward_m : oc.initial_opening_m;
+    eng.set_plate_low(outlet_plate, opening);
+    R.outlet_open_time_s = t;
+    last_control_t = t;
+  }
+
   StandingJumpResult run() {
     // Phase 0: fill (settle with both gates closed), in chunks so that a stop signal is seen within 1000 steps
     // (an inflow starts at once into the empty chute)
@@ -667,12 +676,8 @@ struct JumpRun {
     }
     R.gate_open_time_s = eng.time_s();
     if (feed && s.inflow.deposit_height_m > 0) {  // prefilled: the jump stands at its held position, the outlet opens
-      phase = "control";
-      opening = R.inflow.gate_feed_forward_m;
-      eng.set_plate_low(outlet_plate, opening);
-      R.outlet_open_time_s = eng.time_s();
       x_smooth = x_target;
-      last_control_t = eng.time_s();
+      open_outlet(eng.time_s());
     }
     if (!feed) {
       eng.set_plate_low(1, H);
@@ -743,12 +748,8 @@ struct JumpRun {
     // phase logic and verdicts
     if (phase == "bore") {
       if (x_smooth <= x_target && je.found) {
-        phase = "control";
-        opening = feed ? R.inflow.gate_feed_forward_m : oc.initial_opening_m;
-        eng.set_plate_low(outlet_plate, opening);
-        R.outlet_open_time_s = t;
         x_target = x_smooth;
-        last_control_t = t;
+        open_outlet(t);
       } else if (t - R.gate_open_time_s > st.bore_timeout_s) {
         bore_timeout(R, je, st, x_target, x_smooth);
         return true;

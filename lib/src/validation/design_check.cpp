@@ -15,6 +15,7 @@
 
 #include "granjump/core/coefficients.h"
 #include "granjump/core/errors.h"
+#include "granjump/dem/grains.h"
 #include "granjump/dem/scene.h"
 #include "granjump/dem/standing_jump.h"
 #include "granjump/measure/measure.h"
@@ -108,6 +109,12 @@ dem::Scene similarity_scene(const DesignCheckResult& R, const DesignInput& in, c
   s.output.flux_csv = dir / "flux.csv";
   dem::apply_fidelity(s, fidelity);
   return s;
+}
+
+// The scene as run-K/scene.toml: `granjump simulate --scene run-K/scene.toml` from inside run-K/ re-runs it.
+std::string scene_file_text(dem::Scene scene) {
+  scene.output.snapshot_dir = "snapshots", scene.output.flux_csv = "flux.csv";
+  return dem::scene_toml(scene);
 }
 
 nlohmann::json run_json(const DesignRun& r) {
@@ -227,28 +234,25 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
 
   fs::create_directories(o.work_dir);
   double h_in = h_t, u_in = u_t;
-  {  // the plan: the first run's scene and the grains it will hold at the steady state
-    const dem::Scene first = similarity_scene(R, case_in, geo, h_in, u_in, 1, o.threads, o.fidelity, o.work_dir, o.prefill);
+  // the plan: the first run's scene and the grains it will hold at the steady state
+  const dem::Scene first =
+      similarity_scene(R, case_in, geo, h_in, u_in, 1, o.threads, o.fidelity, o.work_dir / "run-1", o.prefill);
+  {
     auto& P = R.plan;
     P.E_pa = first.grains.E_pa, P.dt_s = first.run.dt_s;
     P.drift_max_m = first.steady.drift_max_over_d * d, P.window_s = first.steady.drift_window_s;
     P.max_time_s = first.steady.max_time_s, P.max_steps = first.steady.max_time_s / first.run.dt_s;
     const bool three = R.sim_dim == Dimension::three_d;
-    const double r = 0.5 * d, s2 = first.grains.size_spread * first.grains.size_spread;
-    const double grain = three ? 4.0 / 3.0 * pi * r * r * r * (1.0 + s2) : pi * r * r * (1.0 + s2 / 3.0);  // [m^3], [m^2]
     const double held = h_t * (geo.x_target - geo.x_kinematic) + h2_p * (geo.x_out - geo.x_target);
-    P.grains_lower_bound = R.phi * held * (three ? first.width_m : 1.0) / grain;
+    P.grains_lower_bound = R.phi * held * (three ? first.width_m : 1.0) / dem::mean_grain_measure(first);
   }
   say(fmt::format("plan: at least {:.0f} grains, E = {:.4g} Pa, dt = {:.4g} s, strict steady test: drift < {:.3g} m over "
                   "{:.3g} s, at most {:.3g} s ({:.3g} steps) after the outlet opens", R.plan.grains_lower_bound,
                   R.plan.E_pa, R.plan.dt_s, R.plan.drift_max_m, R.plan.window_s, R.plan.max_time_s, R.plan.max_steps));
   if (o.plan_only) {
     R.plan_only = true;
-    const fs::path dir = o.work_dir / "run-1";
-    fs::create_directories(dir);
-    dem::Scene written = similarity_scene(R, case_in, geo, h_in, u_in, 1, o.threads, o.fidelity, dir, o.prefill);
-    written.output.snapshot_dir = "snapshots", written.output.flux_csv = "flux.csv";
-    write_file_atomically(dir / "scene.toml", dem::scene_toml(written));
+    fs::create_directories(o.work_dir / "run-1");
+    write_file_atomically(o.work_dir / "run-1" / "scene.toml", scene_file_text(first));
     R.verdict = "plan only: nothing simulated (the first run's scene is run-1/scene.toml)";
     return R;
   }
@@ -259,9 +263,7 @@ DesignCheckResult check_design(const DesignCase& design, const std::string& case
     const fs::path dir = o.work_dir / fmt::format("run-{}", run.index);
     const dem::Scene scene = similarity_scene(R, case_in, geo, h_in, u_in, seed, o.threads, o.fidelity, dir, o.prefill);
     run.E_pa = scene.grains.E_pa, run.dt_s = scene.run.dt_s;
-    dem::Scene written = scene;  // `granjump simulate --scene run-K/scene.toml` re-runs it (paths relative to run-K/)
-    written.output.snapshot_dir = "snapshots", written.output.flux_csv = "flux.csv";
-    const std::string scene_text = dem::scene_toml(written);
+    const std::string scene_text = scene_file_text(scene);
     if (auto done = finished_run(dir, scene_text)) {  // resumed: the same scene ran to its end before
       done->index = run.index, done->tuning = tuning;
       R.cpu_s += done->cpu_s;

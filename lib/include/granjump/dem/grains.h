@@ -38,6 +38,12 @@ struct GrainState {
 // std::mt19937_64 seeded with init.seed. Throws InputError if neighbouring grains could overlap.
 GrainState make_lattice_grains(const Scene& scene);
 
+// The mean area (2-D) [m^2] or volume (3-D) [m^3] of the scene's grains, radii r_mean (1 + size_spread U) with U
+// uniform on [-1, 1]: pi r^2 (1 + s^2/3), (4/3) pi r^3 (1 + s^2).
+double mean_grain_measure(const Scene& scene);
+// Lattice columns across the periodic width (3-D: as many spacings as fit, at least 1; 2-D: 1).
+int lattice_columns_y(const Scene& scene);
+
 // The grain CSV text (full precision, "%.17g").
 std::string grains_csv(const GrainState& g);
 // Write it atomically to `file`.
